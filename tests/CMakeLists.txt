@@ -1,0 +1,28 @@
+# strata_add_test(NAME SOURCES ... DEPS ... [PORTABLE] [LABELS ...])
+# PORTABLE tests need no host devices or tools and also run under qemu-aarch64 in the aarch64 preset.
+function(strata_add_test name)
+  cmake_parse_arguments(ARG "PORTABLE" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE strata_options ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  set(labels ${ARG_LABELS})
+  if(ARG_PORTABLE)
+    list(APPEND labels portable)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}")
+endfunction()
+
+# strata_add_benchmark(NAME SOURCES ... DEPS ...): Google Benchmark programs, built, not run by ctest.
+function(strata_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT STRATA_BUILD_BENCHMARKS)
+    return()
+  endif()
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE strata_options ${ARG_DEPS} benchmark::benchmark)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(hal)
+add_subdirectory(rtos_sim)
+add_subdirectory(apps)

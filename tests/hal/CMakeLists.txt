@@ -1,0 +1,2 @@
+include(linux_tests.cmake)
+include(soft_tests.cmake)

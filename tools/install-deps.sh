@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Installs every Debian package that Strata's build, tests and cross build need.
+# Idempotent: apt-get skips what is already installed. Only Debian's own archive is used.
+#   tools/install-deps.sh            native build + tests
+#   tools/install-deps.sh --cross    also the aarch64 cross toolchain, arm64 libraries and qemu-user
+set -euo pipefail
+
+want_cross=0
+for arg in "$@"; do
+  case "$arg" in
+    --cross) want_cross=1 ;;
+    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (try --help)" >&2; exit 2 ;;
+  esac
+done
+
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+
+native_packages=(
+  build-essential cmake ninja-build ccache pkg-config git file dpkg-dev
+  clang libclang-rt-14-dev         # libFuzzer targets and the sanitizer runtimes
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-dev                     # boost::lockfree::spsc_queue, the queue benchmark's baseline
+  libyaml-cpp-dev                  # stratad configuration
+  libgpiod-dev libusb-1.0-0-dev libhidapi-dev
+)
+cross_packages=(
+  crossbuild-essential-arm64 qemu-user
+  libgtest-dev:arm64 libgmock-dev:arm64 libyaml-cpp-dev:arm64
+  libgpiod-dev:arm64 libusb-1.0-0-dev:arm64 libhidapi-dev:arm64
+)
+
+export DEBIAN_FRONTEND=noninteractive
+
+missing_from() {
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || printf '%s\n' "$p"
+  done
+}
+
+updated=0
+install_set() {
+  local -a missing
+  mapfile -t missing < <(missing_from "$@")
+  [ ${#missing[@]} -gt 0 ] || return 0
+  echo "install-deps: installing ${missing[*]}"
+  if [ "$updated" -eq 0 ]; then "${sudo_cmd[@]}" apt-get update -qq; updated=1; fi
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+install_set "${native_packages[@]}"
+if [ "$want_cross" -eq 1 ]; then
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    "${sudo_cmd[@]}" dpkg --add-architecture arm64
+    updated=0
+  fi
+  # A separate transaction: arm64 libraries must match the native versions installed just above.
+  install_set "${cross_packages[@]}"
+fi
+echo "install-deps: done"
