@@ -27,7 +27,8 @@ native_packages=(
 )
 cross_packages=(
   crossbuild-essential-arm64 qemu-user
-  libgtest-dev:arm64 libgmock-dev:arm64 libyaml-cpp-dev:arm64
+  libgtest-dev:arm64 libgmock-dev:arm64
+  libyaml-cpp0.7:arm64             # runtime only: libyaml-cpp-dev is not co-installable across architectures
   libgpiod-dev:arm64 libusb-1.0-0-dev:arm64 libhidapi-dev:arm64
 )
 

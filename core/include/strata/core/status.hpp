@@ -104,3 +104,14 @@ InitError os_error(const std::string& subject, const char* action, int sys_errno
                    ErrorCode code = ErrorCode::io_error);
 
 }  // namespace strata::core
+
+// Start-up code reads flat with these: return the error of a failed InitResult/InitStatus.
+#define STRATA_CHECK(expr)                                  \
+  do {                                                      \
+    auto strata_check_result_ = (expr);                     \
+    if (!strata_check_result_.ok()) return strata_check_result_.error(); \
+  } while (false)
+#define STRATA_TRY(var, expr)                               \
+  auto var##_result_ = (expr);                              \
+  if (!var##_result_.ok()) return var##_result_.error();    \
+  auto var = std::move(var##_result_).value()

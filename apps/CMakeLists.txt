@@ -1,0 +1,44 @@
+# apps: the stratad daemon, the strata CLI, and the library both are built on (strata_apps).
+find_package(yaml-cpp CONFIG QUIET)
+if(NOT yaml-cpp_FOUND AND CMAKE_CROSSCOMPILING)
+  # Debian's libyaml-cpp-dev cannot be installed for two architectures at once. Its headers are the same
+  # on every architecture, so the cross build uses the native headers and the target's runtime library
+  # (libyaml-cpp0.7:arm64).
+  find_library(STRATA_YAML_CPP_RUNTIME NAMES libyaml-cpp.so.0.7 REQUIRED
+               PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
+  # Only the yaml-cpp headers: -I/usr/include would put the build machine's libc headers first.
+  set(yaml_cpp_include ${CMAKE_BINARY_DIR}/cross-include)
+  file(MAKE_DIRECTORY ${yaml_cpp_include})
+  file(CREATE_LINK /usr/include/yaml-cpp ${yaml_cpp_include}/yaml-cpp SYMBOLIC)
+  add_library(yaml-cpp UNKNOWN IMPORTED)
+  set_target_properties(yaml-cpp PROPERTIES IMPORTED_LOCATION ${STRATA_YAML_CPP_RUNTIME}
+                                            INTERFACE_INCLUDE_DIRECTORIES ${yaml_cpp_include})
+elseif(NOT yaml-cpp_FOUND)
+  message(FATAL_ERROR "yaml-cpp not found: run tools/install-deps.sh")
+endif()
+configure_file(include/strata/apps/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/strata/apps/version.hpp @ONLY)
+
+strata_add_module(apps
+  SOURCES
+    src/config.cpp
+    src/daemon.cpp
+    src/device_registry.cpp
+    src/health_task.cpp
+    src/progress_bar.cpp
+    src/run_summary_json.cpp
+    src/sd_notify.cpp
+  DEPS strata::rtos_sim strata::hal strata::core yaml-cpp)
+target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+
+add_executable(stratad stratad/main.cpp)
+target_link_libraries(stratad PRIVATE strata::apps)
+
+add_executable(strata strata/main.cpp strata/commands.cpp strata/cmd_version.cpp strata/cmd_config.cpp
+                      strata/cmd_run.cpp)
+target_link_libraries(strata PRIVATE strata::apps)
+
+install(TARGETS stratad strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES configs/sim-default.yaml configs/jetson.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/strata)
+configure_file(systemd/stratad.service.in ${CMAKE_CURRENT_BINARY_DIR}/stratad.service @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stratad.service DESTINATION lib/systemd/system)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)

@@ -1,0 +1,77 @@
+#pragma once
+// stratad's configuration: loaded and checked once at start-up. Every error names the file, the key
+// and, where yaml-cpp knows it, the line. The schema is documented in docs/configuration.md.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "strata/core/status.hpp"
+#include "strata/core/time.hpp"
+
+namespace strata::apps {
+
+enum class Backend : std::uint8_t { sim, linux_os };
+enum class Pace : std::uint8_t { fast, realtime };
+
+struct RunConfig {
+  core::Duration duration{};  // 0: until SIGINT/SIGTERM
+  Pace pace = Pace::fast;     // sim backend: as fast as possible, or paced to the wall clock
+  std::uint64_t seed = 1;     // sim backend: seeds every random choice (noise, faults)
+};
+
+struct HealthConfig {
+  core::Duration period = core::Duration::seconds(1);
+  bool print = true;  // the health line on stdout (it is always written to health.jsonl)
+};
+
+struct SchedulerConfig {
+  bool realtime = true;     // linux backend: SCHED_FIFO when permitted
+  bool lock_memory = true;  // linux backend: mlockall when permitted
+  int cpu = -1;             // linux backend: pin every task to this CPU (-1: any)
+};
+
+// One configured device. Its kind-specific settings stay a YAML node until the driver for that kind
+// parses them (each driver checks its own keys).
+struct DeviceConfig {
+  std::string name;  // unique, used in health lines and errors
+  std::string kind;  // e.g. rplidar
+  YAML::Node settings;
+};
+
+struct DaemonConfig {
+  std::filesystem::path source;      // the file it came from
+  Backend backend = Backend::sim;
+  std::filesystem::path output_dir;  // relative paths are relative to the working directory
+  RunConfig run;
+  HealthConfig health;
+  SchedulerConfig scheduler;
+  std::vector<DeviceConfig> devices;
+};
+
+core::InitResult<DaemonConfig> load_config(const std::filesystem::path& file);
+core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const std::filesystem::path& source);
+
+// Helpers for kind-specific parsers: errors read "config FILE: KEY ...: ... (line N)".
+class ConfigReader {
+ public:
+  ConfigReader(const std::filesystem::path& source, std::string prefix) : source_(source), prefix_(std::move(prefix)) {}
+  core::InitError error(const YAML::Node& at, const std::string& key, const std::string& what) const;
+  // Fails on keys not in `allowed`, so that a typo is never silently ignored.
+  core::InitStatus only_keys(const YAML::Node& map, const std::vector<std::string>& allowed) const;
+  core::InitResult<std::string> string_or(const YAML::Node& map, const std::string& key, std::string fallback) const;
+  core::InitResult<double> number_or(const YAML::Node& map, const std::string& key, double fallback, double min,
+                                     double max) const;
+  core::InitResult<std::int64_t> integer_or(const YAML::Node& map, const std::string& key, std::int64_t fallback,
+                                            std::int64_t min, std::int64_t max) const;
+  core::InitResult<bool> bool_or(const YAML::Node& map, const std::string& key, bool fallback) const;
+  std::string key_path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+ private:
+  std::filesystem::path source_;
+  std::string prefix_;
+};
+
+}  // namespace strata::apps

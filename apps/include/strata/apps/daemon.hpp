@@ -1,0 +1,47 @@
+#pragma once
+// The job stratad does, as a library so that tests and `strata run` drive exactly the same code:
+// open the configured devices on the chosen backend, run their tasks and the health task, stop on
+// request or after the configured duration, shut the devices down and write the run summary.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "strata/apps/config.hpp"
+#include "strata/core/status.hpp"
+#include "strata/core/time.hpp"
+
+namespace strata::apps {
+
+struct RunSummary {
+  core::Duration ran_for{};
+  std::uint64_t allocations_after_startup = 0;  // must stay 0: the steady state allocates nothing
+  std::uint64_t health_reports = 0;
+  std::uint64_t deadline_misses = 0;
+  std::vector<std::string> warnings;  // e.g. SCHED_FIFO not permitted
+};
+
+// Called from the main thread after each slice of a simulated run: the fraction done in [0, 1], or
+// -1 when the run has no fixed duration.
+using ProgressFn = std::function<void(double fraction)>;
+
+class Daemon {
+ public:
+  static core::InitResult<std::unique_ptr<Daemon>> create(const DaemonConfig& config);
+  ~Daemon();
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  // Runs until stop_requested becomes true or the configured duration has passed. Writes
+  // output_dir/health.jsonl while running and output_dir/summary.json at the end.
+  core::InitResult<RunSummary> run(const std::atomic<bool>& stop_requested, const ProgressFn& progress = {});
+
+ private:
+  struct Impl;
+  explicit Daemon(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace strata::apps

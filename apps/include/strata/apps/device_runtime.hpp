@@ -1,0 +1,57 @@
+#pragma once
+// What the daemon knows of one configured device: the tasks it needs, its health counters, and how to
+// stop it. Each device kind (rplidar, bmi055, ...) provides a factory in device_registry.cpp.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "strata/apps/config.hpp"
+#include "strata/core/clock.hpp"
+#include "strata/core/status.hpp"
+#include "strata/rtos_sim/executive.hpp"
+
+namespace strata::apps {
+
+// Read by the health task while the device runs, possibly from another thread: implementations keep
+// the counters in atomics or otherwise make the snapshot safe.
+struct DeviceHealth {
+  std::uint64_t samples = 0;  // typed samples published
+  std::uint64_t drops = 0;    // samples lost (queue full, buffer overflow, gaps)
+  std::uint64_t errors = 0;   // protocol or bus errors
+  bool connected = false;
+};
+
+class DeviceRuntime {
+ public:
+  virtual ~DeviceRuntime() = default;
+  virtual std::string_view name() const = 0;
+  virtual std::string_view kind() const = 0;
+  // Start-up: adds the device's tasks (its driver, and in simulation its emulator's timing).
+  virtual core::InitStatus register_tasks(rtos_sim::Executive& executive) = 0;
+  virtual DeviceHealth health() const = 0;
+  // After the tasks have stopped: puts the device in a safe state (motor off, streams stopped).
+  virtual void shutdown() = 0;
+};
+
+struct DeviceContext {
+  Backend backend = Backend::sim;
+  const core::Clock* clock = nullptr;
+  std::uint64_t seed = 1;
+  std::filesystem::path source;  // the config file, for error messages
+};
+
+using DeviceFactory = core::InitResult<std::unique_ptr<DeviceRuntime>> (*)(const DeviceConfig&, const DeviceContext&);
+
+struct DeviceKind {
+  std::string_view kind;
+  std::string_view summary;
+  DeviceFactory make;
+};
+
+// Every kind this build can run.
+const std::vector<DeviceKind>& device_kinds();
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_device(const DeviceConfig& config, const DeviceContext& context);
+
+}  // namespace strata::apps

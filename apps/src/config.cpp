@@ -1,0 +1,207 @@
+#include "strata/apps/config.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace strata::apps {
+
+namespace {
+
+using core::ErrorCode;
+using core::InitError;
+
+std::string line_of(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return "";
+  return " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+// The value at key, or an undefined node when the map or the key is absent (a default-constructed
+// YAML::Node is a defined null, which would read as "present").
+YAML::Node child(const YAML::Node& map, const std::string& key) {
+  if (!map || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  return map[key];
+}
+
+}  // namespace
+
+InitError ConfigReader::error(const YAML::Node& at, const std::string& key, const std::string& what) const {
+  return InitError{ErrorCode::config_error,
+                   "config " + source_.string() + ": " + key_path(key) + ": " + what + line_of(at)};
+}
+
+core::InitStatus ConfigReader::only_keys(const YAML::Node& map, const std::vector<std::string>& allowed) const {
+  if (!map) return core::Ok{};
+  if (!map.IsMap()) return error(map, "", "expected a mapping of keys to values");
+  for (const auto& entry : map) {
+    const std::string key = entry.first.as<std::string>();
+    bool known = false;
+    for (const std::string& a : allowed) known |= a == key;
+    if (!known) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      return error(entry.first, key, "unknown key (known here: " + list + ")");
+    }
+  }
+  return core::Ok{};
+}
+
+core::InitResult<std::string> ConfigReader::string_or(const YAML::Node& map, const std::string& key,
+                                                      std::string fallback) const {
+  const YAML::Node v = child(map, key);
+  if (!v) return fallback;
+  if (!v.IsScalar()) return error(v, key, "expected a string");
+  return v.as<std::string>();
+}
+
+core::InitResult<double> ConfigReader::number_or(const YAML::Node& map, const std::string& key, double fallback,
+                                                 double min, double max) const {
+  const YAML::Node v = child(map, key);
+  if (!v) return fallback;
+  double value = 0;
+  if (!v.IsScalar() || !YAML::convert<double>::decode(v, value) || value != value) {
+    return error(v, key, "expected a number, got '" + (v.IsScalar() ? v.Scalar() : std::string("a structure")) + "'");
+  }
+  if (value < min || value > max) {
+    std::ostringstream range;
+    range << "must be between " << min << " and " << max << ", got " << v.Scalar();
+    return error(v, key, range.str());
+  }
+  return value;
+}
+
+core::InitResult<std::int64_t> ConfigReader::integer_or(const YAML::Node& map, const std::string& key,
+                                                        std::int64_t fallback, std::int64_t min,
+                                                        std::int64_t max) const {
+  const YAML::Node v = child(map, key);
+  if (!v) return fallback;
+  long long value = 0;
+  if (!v.IsScalar() || !YAML::convert<long long>::decode(v, value)) {
+    return error(v, key, "expected a whole number, got '" + (v.IsScalar() ? v.Scalar() : std::string("a structure")) + "'");
+  }
+  if (value < min || value > max) {
+    return error(v, key, "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " +
+                             std::to_string(value));
+  }
+  return static_cast<std::int64_t>(value);
+}
+
+core::InitResult<bool> ConfigReader::bool_or(const YAML::Node& map, const std::string& key, bool fallback) const {
+  const YAML::Node v = child(map, key);
+  if (!v) return fallback;
+  bool value = false;
+  if (!v.IsScalar() || !YAML::convert<bool>::decode(v, value)) {
+    return error(v, key, "expected true or false, got '" + (v.IsScalar() ? v.Scalar() : std::string("a structure")) + "'");
+  }
+  return value;
+}
+
+namespace {
+
+core::InitStatus read_run(const ConfigReader& r, const YAML::Node& node, RunConfig& out) {
+  STRATA_CHECK(r.only_keys(node, {"duration_s", "pace", "seed"}));
+  STRATA_TRY(duration_s, r.number_or(node, "duration_s", 0.0, 0.0, 1e7));
+  STRATA_TRY(pace, r.string_or(node, "pace", "fast"));
+  STRATA_TRY(seed, r.integer_or(node, "seed", 1, 0, INT64_MAX));
+  if (pace != "fast" && pace != "realtime") return r.error(node["pace"], "pace", "must be 'fast' or 'realtime', got '" + pace + "'");
+  out.duration = core::Duration::from_seconds(duration_s);
+  out.pace = pace == "fast" ? Pace::fast : Pace::realtime;
+  out.seed = static_cast<std::uint64_t>(seed);
+  return core::Ok{};
+}
+
+core::InitStatus read_health(const ConfigReader& r, const YAML::Node& node, HealthConfig& out) {
+  STRATA_CHECK(r.only_keys(node, {"period_ms", "print"}));
+  STRATA_TRY(period_ms, r.integer_or(node, "period_ms", 1000, 10, 3'600'000));
+  STRATA_TRY(print, r.bool_or(node, "print", true));
+  out.period = core::Duration::milliseconds(period_ms);
+  out.print = print;
+  return core::Ok{};
+}
+
+core::InitStatus read_scheduler(const ConfigReader& r, const YAML::Node& node, SchedulerConfig& out) {
+  STRATA_CHECK(r.only_keys(node, {"realtime", "lock_memory", "cpu"}));
+  STRATA_TRY(realtime, r.bool_or(node, "realtime", true));
+  STRATA_TRY(lock_memory, r.bool_or(node, "lock_memory", true));
+  STRATA_TRY(cpu, r.integer_or(node, "cpu", -1, -1, 1023));
+  out = SchedulerConfig{realtime, lock_memory, static_cast<int>(cpu)};
+  return core::Ok{};
+}
+
+core::InitStatus read_devices(const std::filesystem::path& source, const YAML::Node& node,
+                              std::vector<DeviceConfig>& out) {
+  const ConfigReader top(source, "");
+  if (!node) return core::Ok{};
+  if (!node.IsSequence()) return top.error(node, "devices", "expected a list of devices");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node d = node[i];
+    const ConfigReader r(source, "devices[" + std::to_string(i) + "]");
+    if (!d.IsMap()) return r.error(d, "", "expected a mapping with at least 'name' and 'kind'");
+    STRATA_TRY(name, r.string_or(d, "name", ""));
+    STRATA_TRY(kind, r.string_or(d, "kind", ""));
+    if (name.empty()) return r.error(d, "name", "missing");
+    if (kind.empty()) return r.error(d, "kind", "missing");
+    if (!names.insert(name).second) return r.error(d["name"], "name", "'" + name + "' is used twice");
+    YAML::Node settings(YAML::NodeType::Map);
+    for (const auto& entry : d) {
+      const std::string key = entry.first.as<std::string>();
+      if (key != "name" && key != "kind") settings[key] = entry.second;
+    }
+    out.push_back(DeviceConfig{name, kind, settings});
+  }
+  return core::Ok{};
+}
+
+}  // namespace
+
+core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const std::filesystem::path& source) {
+  YAML::Node loaded;
+  try {
+    loaded = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {  // start-up only: yaml-cpp reports syntax errors by exception
+    return InitError{ErrorCode::config_error, "config " + source.string() + ": not valid YAML: " + e.msg +
+                                                  " (line " + std::to_string(e.mark.line + 1) + ", column " +
+                                                  std::to_string(e.mark.column + 1) + ")"};
+  }
+  // const: yaml-cpp's non-const operator[] would insert the keys it is asked about.
+  const YAML::Node& root = loaded;
+  const ConfigReader r(source, "");
+  if (!root || root.IsNull()) return InitError{ErrorCode::config_error, "config " + source.string() + ": file is empty"};
+  try {
+    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices"}));
+    DaemonConfig config;
+    config.source = source;
+    STRATA_TRY(backend, r.string_or(root, "backend", "sim"));
+    if (backend == "sim") {
+      config.backend = Backend::sim;
+    } else if (backend == "linux") {
+      config.backend = Backend::linux_os;
+    } else {
+      return r.error(root["backend"], "backend", "must be 'sim' or 'linux', got '" + backend + "'");
+    }
+    STRATA_TRY(output_dir, r.string_or(root, "output_dir", ""));
+    if (output_dir.empty()) return r.error(root, "output_dir", "missing (where health and outputs are written)");
+    config.output_dir = output_dir;
+    STRATA_CHECK(read_run(ConfigReader(source, "run"), root["run"], config.run));
+    STRATA_CHECK(read_health(ConfigReader(source, "health"), root["health"], config.health));
+    STRATA_CHECK(read_scheduler(ConfigReader(source, "scheduler"), root["scheduler"], config.scheduler));
+    STRATA_CHECK(read_devices(source, root["devices"], config.devices));
+    return config;
+  } catch (const YAML::Exception& e) {
+    return InitError{ErrorCode::config_error, "config " + source.string() + ": " + e.msg + " (line " +
+                                                  std::to_string(e.mark.line + 1) + ")"};
+  }
+}
+
+core::InitResult<DaemonConfig> load_config(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return core::os_error("config " + file.string(), "open", errno, ErrorCode::not_found);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return core::os_error("config " + file.string(), "read", errno);
+  return parse_config(text.str(), file);
+}
+
+}  // namespace strata::apps

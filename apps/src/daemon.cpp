@@ -1,0 +1,181 @@
+#include "strata/apps/daemon.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <optional>
+
+#include "strata/apps/device_runtime.hpp"
+#include "strata/apps/health_task.hpp"
+#include "strata/apps/run_summary_json.hpp"
+#include "strata/apps/sd_notify.hpp"
+#include "strata/core/alloc_guard.hpp"
+#include "strata/core/clock.hpp"
+#include "strata/rtos_sim/sim_executive.hpp"
+#include "strata/rtos_sim/thread_executive.hpp"
+
+namespace strata::apps {
+
+namespace {
+
+using core::Duration;
+
+// The simulated run advances in slices so the main thread can notice a stop request and report
+// progress; a slice is short enough to stop promptly and long enough to cost nothing.
+constexpr Duration kSimSlice = Duration::milliseconds(100);
+constexpr Duration kLinuxPoll = Duration::milliseconds(100);
+constexpr int kHealthPriority = 1;  // below every device task
+constexpr Duration kHealthModelledCost = Duration::microseconds(40);
+
+void sleep_for(Duration d) {
+  timespec ts{static_cast<time_t>(d.ns / 1'000'000'000), static_cast<long>(d.ns % 1'000'000'000)};
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
+  }
+}
+
+}  // namespace
+
+struct Daemon::Impl {
+  DaemonConfig config;
+  core::SimulatedClock sim_clock;
+  core::MonotonicClock linux_clock;
+  std::unique_ptr<rtos_sim::SimExecutive> sim;
+  std::unique_ptr<rtos_sim::ThreadExecutive> threads;
+  rtos_sim::Executive* executive = nullptr;
+  std::vector<std::unique_ptr<DeviceRuntime>> devices;
+  SystemdNotifier notifier;
+  std::unique_ptr<HealthTask> health;
+  int health_fd = -1;
+
+  ~Impl() {
+    if (health_fd >= 0) ::close(health_fd);
+  }
+  const core::Clock& clock() const {
+    return config.backend == Backend::sim ? static_cast<const core::Clock&>(sim_clock) : linux_clock;
+  }
+  core::InitStatus init();
+  void run_sim(const std::atomic<bool>& stop, const ProgressFn& progress);
+  void run_linux(const std::atomic<bool>& stop);
+};
+
+core::InitStatus Daemon::Impl::init() {
+  std::error_code ec;
+  std::filesystem::create_directories(config.output_dir, ec);
+  if (ec) {
+    return core::InitError{core::ErrorCode::io_error,
+                           "output_dir " + config.output_dir.string() + ": cannot create: " + ec.message()};
+  }
+  const std::filesystem::path health_path = config.output_dir / "health.jsonl";
+  health_fd = ::open(health_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (health_fd < 0) return core::os_error("health log " + health_path.string(), "open", errno);
+
+  if (config.backend == Backend::sim) {
+    sim = std::make_unique<rtos_sim::SimExecutive>(sim_clock, config.run.seed);
+    executive = sim.get();
+  } else {
+    threads = std::make_unique<rtos_sim::ThreadExecutive>(
+        linux_clock, rtos_sim::ThreadOptions{config.scheduler.realtime, config.scheduler.lock_memory, 0});
+    executive = threads.get();
+  }
+
+  const DeviceContext context{config.backend, &clock(), config.run.seed, config.source};
+  for (const DeviceConfig& d : config.devices) {
+    STRATA_TRY(device, make_device(d, context));
+    STRATA_CHECK(device->register_tasks(*executive));
+    devices.push_back(std::move(device));
+  }
+
+  // The watchdog is fed on every health run, so the task runs at least twice per watchdog interval.
+  Duration health_period = config.health.period;
+  const Duration watchdog = notifier.watchdog_interval();
+  if (watchdog.ns > 0 && watchdog / 2 < health_period) health_period = watchdog / 2;
+  health = std::make_unique<HealthTask>(*executive, devices, notifier, health_fd,
+                                        config.health.print ? STDOUT_FILENO : -1, config.health.period);
+  rtos_sim::TaskSpec spec;
+  spec.task = health.get();
+  spec.period = health_period;
+  spec.priority = kHealthPriority;
+  spec.cost = kHealthModelledCost;
+  spec.cpu = config.scheduler.cpu;
+  STRATA_CHECK(executive->add_task(spec));
+  return core::Ok{};
+}
+
+void Daemon::Impl::run_sim(const std::atomic<bool>& stop, const ProgressFn& progress) {
+  const Duration duration = config.run.duration;
+  timespec wall_start{};
+  clock_gettime(CLOCK_MONOTONIC, &wall_start);
+  const std::int64_t wall_start_ns = wall_start.tv_sec * 1'000'000'000LL + wall_start.tv_nsec;
+  while (!stop.load(std::memory_order_relaxed)) {
+    const Duration elapsed = sim->elapsed();
+    if (duration.ns > 0 && elapsed >= duration) break;
+    Duration slice = kSimSlice;
+    if (duration.ns > 0 && duration - elapsed < slice) slice = duration - elapsed;
+    sim->run_for(slice);
+    if (config.run.pace == Pace::realtime) {
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      const std::int64_t wall_elapsed = now.tv_sec * 1'000'000'000LL + now.tv_nsec - wall_start_ns;
+      if (sim->elapsed().ns > wall_elapsed) sleep_for(Duration{sim->elapsed().ns - wall_elapsed});
+    }
+    if (progress) progress(duration.ns > 0 ? sim->elapsed().to_seconds() / duration.to_seconds() : -1.0);
+  }
+}
+
+void Daemon::Impl::run_linux(const std::atomic<bool>& stop) {
+  const Duration duration = config.run.duration;
+  while (!stop.load(std::memory_order_relaxed)) {
+    if (duration.ns > 0 && threads->elapsed() >= duration) break;
+    sleep_for(kLinuxPoll);
+  }
+  threads->request_stop();
+  threads->join();
+}
+
+Daemon::Daemon(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Daemon::~Daemon() = default;
+
+core::InitResult<std::unique_ptr<Daemon>> Daemon::create(const DaemonConfig& config) {
+  auto impl = std::make_unique<Impl>();
+  impl->config = config;
+  STRATA_CHECK(impl->init());
+  return std::unique_ptr<Daemon>(new Daemon(std::move(impl)));
+}
+
+core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested, const ProgressFn& progress) {
+  Impl& d = *impl_;
+  RunSummary summary;
+  if (d.threads) {
+    STRATA_CHECK(d.threads->start());
+    summary.warnings = d.threads->warnings();
+  }
+  // Start-up is over: from here on the steady state must not touch the heap.
+  core::AllocationGuard::freeze();
+  d.notifier.ready();
+  if (d.sim) {
+    d.run_sim(stop_requested, progress);
+  } else {
+    d.run_linux(stop_requested);
+  }
+  summary.allocations_after_startup = core::AllocationGuard::allocations_since_freeze();
+  core::AllocationGuard::thaw();
+  d.notifier.stopping();
+
+  for (auto& device : d.devices) device->shutdown();
+  summary.ran_for = d.executive->elapsed();
+  summary.health_reports = d.health->reports();
+  for (std::size_t i = 0; i < d.executive->task_count(); ++i) {
+    summary.deadline_misses += d.executive->stats(static_cast<core::TaskId>(i)).deadline_misses;
+  }
+  if (::fsync(d.health_fd) != 0 && errno != EINVAL) {
+    return core::os_error("health log " + (d.config.output_dir / "health.jsonl").string(), "fsync", errno);
+  }
+  STRATA_CHECK(write_run_summary(d.config, *d.executive, d.devices, summary));
+  return summary;
+}
+
+}  // namespace strata::apps

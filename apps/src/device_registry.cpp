@@ -1,0 +1,21 @@
+#include "strata/apps/device_runtime.hpp"
+
+namespace strata::apps {
+
+const std::vector<DeviceKind>& device_kinds() {
+  static const std::vector<DeviceKind> kinds = {};
+  return kinds;
+}
+
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_device(const DeviceConfig& config, const DeviceContext& context) {
+  std::string known;
+  for (const DeviceKind& k : device_kinds()) {
+    if (k.kind == config.kind) return k.make(config, context);
+    known += (known.empty() ? "" : ", ") + std::string(k.kind);
+  }
+  return core::InitError{core::ErrorCode::config_error,
+                         "config " + context.source.string() + ": device '" + config.name + "': kind '" + config.kind +
+                             "' is not supported by this build (supported: " + (known.empty() ? "none" : known) + ")"};
+}
+
+}  // namespace strata::apps

@@ -1,0 +1,81 @@
+#include "strata/apps/run_summary_json.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <sstream>
+
+namespace strata::apps {
+
+std::string json_quote(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
+          out += escaped;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+core::InitStatus write_run_summary(const DaemonConfig& config, const rtos_sim::Executive& executive,
+                                   std::span<const std::unique_ptr<DeviceRuntime>> devices, const RunSummary& summary) {
+  std::ostringstream j;
+  j.precision(9);
+  j << "{\n  \"config\": " << json_quote(config.source.string()) << ",\n"
+    << "  \"backend\": \"" << (config.backend == Backend::sim ? "sim" : "linux") << "\",\n"
+    << "  \"seed\": " << config.run.seed << ",\n"
+    << "  \"ran_for_s\": " << summary.ran_for.to_seconds() << ",\n"
+    << "  \"allocations_after_startup\": " << summary.allocations_after_startup << ",\n"
+    << "  \"health_reports\": " << summary.health_reports << ",\n"
+    << "  \"deadline_misses\": " << summary.deadline_misses << ",\n  \"warnings\": [";
+  for (std::size_t i = 0; i < summary.warnings.size(); ++i) j << (i ? ", " : "") << json_quote(summary.warnings[i]);
+  j << "],\n  \"tasks\": [";
+  for (std::size_t i = 0; i < executive.task_count(); ++i) {
+    const auto id = static_cast<core::TaskId>(i);
+    const rtos_sim::TaskStats s = executive.stats(id);
+    j << (i ? "," : "") << "\n    {\"name\": " << json_quote(executive.task_name(id)) << ", \"releases\": " << s.releases
+      << ", \"completions\": " << s.completions << ", \"deadline_misses\": " << s.deadline_misses
+      << ", \"skipped_releases\": " << s.skipped_releases << ", \"utilisation\": " << s.utilisation(summary.ran_for)
+      << ", \"worst_response_ms\": " << s.worst_response.to_milliseconds()
+      << ", \"mean_response_ms\": " << s.mean_response().to_milliseconds()
+      << ", \"start_jitter_ms\": " << s.start_jitter.to_milliseconds() << "}";
+  }
+  j << "\n  ],\n  \"devices\": [";
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const DeviceHealth h = devices[i]->health();
+    j << (i ? "," : "") << "\n    {\"name\": " << json_quote(devices[i]->name()) << ", \"kind\": "
+      << json_quote(devices[i]->kind()) << ", \"samples\": " << h.samples << ", \"drops\": " << h.drops
+      << ", \"errors\": " << h.errors << ", \"connected\": " << (h.connected ? "true" : "false") << "}";
+  }
+  j << "\n  ]\n}\n";
+
+  const std::filesystem::path final_path = config.output_dir / "summary.json";
+  const std::filesystem::path temp_path = config.output_dir / "summary.json.tmp";
+  const std::string text = j.str();
+  const int fd = ::open(temp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return core::os_error("summary " + temp_path.string(), "open", errno);
+  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  const int saved_errno = errno;
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (!written || !synced) return core::os_error("summary " + temp_path.string(), "write", saved_errno);
+  if (::rename(temp_path.c_str(), final_path.c_str()) != 0) {
+    return core::os_error("summary " + final_path.string(), "rename", errno);
+  }
+  return core::Ok{};
+}
+
+}  // namespace strata::apps

@@ -1,0 +1,14 @@
+#include "commands.hpp"
+
+namespace strata::cli {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"version", "print the version and the build's configuration", cmd_version},
+      {"config", "check a stratad configuration file (config check FILE)", cmd_config},
+      {"run", "run the daemon's job in this process with a progress bar (run CONFIG)", cmd_run},
+  };
+  return list;
+}
+
+}  // namespace strata::cli

@@ -1,0 +1,20 @@
+#pragma once
+// The strata CLI's subcommands: each is one function in its own file, listed in commands.cpp.
+#include <string_view>
+#include <vector>
+
+namespace strata::cli {
+
+struct Command {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(int argc, char** argv);  // arguments after the command name
+};
+
+const std::vector<Command>& commands();
+
+int cmd_version(int argc, char** argv);
+int cmd_config(int argc, char** argv);
+int cmd_run(int argc, char** argv);
+
+}  // namespace strata::cli

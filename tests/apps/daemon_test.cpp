@@ -1,0 +1,102 @@
+#include "strata/apps/daemon.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace strata::apps {
+namespace {
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / ("strata_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+DaemonConfig sim_config(const std::filesystem::path& out, double seconds) {
+  const std::string yaml = "backend: sim\noutput_dir: " + out.string() + "\nrun: {duration_s: " +
+                           std::to_string(seconds) + ", seed: 3}\nhealth: {period_ms: 1000, print: false}\n";
+  auto r = parse_config(yaml, "daemon_test.yaml");
+  EXPECT_TRUE(r.ok());
+  return r.value();
+}
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The foundation's promise: a simulated daemon run of 60 s allocates nothing after start-up.
+TEST(Daemon, SixtySimulatedSecondsWithoutAllocation) {
+  const auto out = fresh_dir("daemon60");
+  auto daemon = Daemon::create(sim_config(out, 60.0));
+  ASSERT_TRUE(daemon.ok()) << daemon.error().message;
+  std::atomic<bool> stop{false};
+  const auto summary = daemon.value()->run(stop);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_EQ(summary.value().allocations_after_startup, 0u);
+  EXPECT_EQ(summary.value().ran_for, core::Duration::seconds(60));
+  EXPECT_EQ(summary.value().deadline_misses, 0u);
+  EXPECT_GE(summary.value().health_reports, 59u);
+
+  const std::string health = read_file(out / "health.jsonl");
+  std::size_t lines = 0;
+  for (char c : health) lines += c == '\n';
+  EXPECT_EQ(lines, summary.value().health_reports);
+  EXPECT_NE(health.find("\"allocations_after_startup\":0}"), std::string::npos);
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_NE(json.find("\"allocations_after_startup\": 0"), std::string::npos);
+  EXPECT_NE(json.find("\"name\": \"health\""), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json.tmp"));
+}
+
+TEST(Daemon, StopRequestEndsAnUnboundedRun) {
+  const auto out = fresh_dir("daemon_stop");
+  auto daemon = Daemon::create(sim_config(out, 0.0));  // no duration: runs until asked to stop
+  ASSERT_TRUE(daemon.ok());
+  std::atomic<bool> stop{false};
+  int slices = 0;
+  const auto summary = daemon.value()->run(stop, [&](double fraction) {
+    EXPECT_LT(fraction, 0.0);  // unknown when unbounded
+    if (++slices == 25) stop = true;  // as a signal handler would
+  });
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(summary.value().ran_for, core::Duration::milliseconds(2500));
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+}
+
+TEST(Daemon, SameSeedSameHealthLog) {
+  auto run_once = [](const std::string& name) {
+    const auto out = fresh_dir(name);
+    auto daemon = Daemon::create(sim_config(out, 10.0));
+    std::atomic<bool> stop{false};
+    EXPECT_TRUE(daemon.value()->run(stop).ok());
+    return read_file(out / "health.jsonl");
+  };
+  EXPECT_EQ(run_once("det_a"), run_once("det_b"));
+}
+
+TEST(Daemon, UnwritableOutputDirIsNamed) {
+  auto config = sim_config("/proc/strata_cannot_write_here", 1.0);
+  const auto daemon = Daemon::create(config);
+  ASSERT_FALSE(daemon.ok());
+  EXPECT_NE(daemon.error().message.find("/proc/strata_cannot_write_here"), std::string::npos);
+}
+
+TEST(Daemon, UnknownDeviceKindIsAConfigError) {
+  const auto out = fresh_dir("daemon_kind");
+  auto config = sim_config(out, 1.0);
+  config.devices.push_back(DeviceConfig{"cam0", "thermal", YAML::Node(YAML::NodeType::Map)});
+  const auto daemon = Daemon::create(config);
+  ASSERT_FALSE(daemon.ok());
+  EXPECT_EQ(daemon.error().code, core::ErrorCode::config_error);
+  EXPECT_NE(daemon.error().message.find("device 'cam0': kind 'thermal' is not supported"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace strata::apps
