@@ -8,7 +8,15 @@ function(strata_add_test name)
   if(ARG_PORTABLE)
     list(APPEND labels portable)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}")
+  if(CMAKE_CROSSCOMPILING AND "concurrency" IN_LIST labels)
+    # Debian 12's qemu-aarch64 (7.2) hangs in pthread_create of dynamically linked programs;
+    # statically linked ones run, so threaded tests are linked statically in the cross build.
+    target_link_options(${name} PRIVATE -static)
+  endif()
+  # gtest_discover_tests (CMake 3.25) passes only the first element of a LABELS list, so the labels are
+  # joined into one ("concurrency-portable"); `ctest -L` takes a regex, so -L portable still matches.
+  list(JOIN labels "-" label)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${label}")
 endfunction()
 
 # strata_add_benchmark(NAME SOURCES ... DEPS ...): Google Benchmark programs, built, not run by ctest.

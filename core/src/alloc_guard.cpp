@@ -97,7 +97,22 @@ bool AllocationGuard::frozen() { return g_frozen.load(std::memory_order_relaxed)
 std::uint64_t AllocationGuard::allocations_since_freeze() { return g_count.load(std::memory_order_relaxed); }
 std::uint64_t AllocationGuard::bytes_since_freeze() { return g_bytes.load(std::memory_order_relaxed); }
 void AllocationGuard::abort_on_allocation(bool enabled) { g_abort.store(enabled, std::memory_order_relaxed); }
-bool AllocationGuard::counts_malloc() { return STRATA_COUNT_MALLOC != 0; }
+bool AllocationGuard::counts_malloc() {
+  // Probed, not assumed: in a statically linked program libc's own malloc wins over the weak
+  // replacements below.
+  static const bool counted = [] {
+    const bool was_frozen = g_frozen.exchange(true);
+    const std::uint64_t before = g_count.load();
+    void* (*volatile allocate)(std::size_t) = std::malloc;
+    void* p = allocate(16);
+    const bool seen = g_count.load() != before;
+    g_count.store(before);
+    g_frozen.store(was_frozen);
+    std::free(p);
+    return seen;
+  }();
+  return counted;
+}
 
 }  // namespace strata::core
 
@@ -135,17 +150,19 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); 
 
 #if STRATA_COUNT_MALLOC
 // C allocations (from libraries too) are counted by interposing malloc/calloc/realloc; glibc's own
-// implementation does the work, so free() needs no replacement.
+// implementation does the work, so free() needs no replacement. Weak, so that a statically linked
+// program (the aarch64 tests under qemu) links: there libc's strong malloc wins and only operator new
+// is counted, which counts_malloc() reports.
 extern "C" {
-void* malloc(std::size_t n) {
+__attribute__((weak)) void* malloc(std::size_t n) {
   note_allocation(n);
   return __libc_malloc(n);
 }
-void* calloc(std::size_t count, std::size_t n) {
+__attribute__((weak)) void* calloc(std::size_t count, std::size_t n) {
   note_allocation(count * n);
   return __libc_calloc(count, n);
 }
-void* realloc(void* p, std::size_t n) {
+__attribute__((weak)) void* realloc(void* p, std::size_t n) {
   note_allocation(n);
   return __libc_realloc(p, n);
 }

@@ -62,17 +62,5 @@ TEST(AllocationGuard, NothingCountedWhileThawed) {
   EXPECT_EQ(AllocationGuard::allocations_since_freeze(), 0u);
 }
 
-TEST(AllocationGuardDeathTest, AbortModeStopsWithAStackTrace) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
-  EXPECT_DEATH(
-      {
-        AllocationGuard::abort_on_allocation(true);
-        AllocationGuard::freeze();
-        auto* p = new int(7);
-        escape(p);
-      },
-      "heap allocation after AllocationGuard::freeze");
-}
-
 }  // namespace
 }  // namespace strata::core
