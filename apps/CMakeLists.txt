@@ -23,22 +23,25 @@ strata_add_module(apps
     src/config.cpp
     src/daemon.cpp
     src/device_registry.cpp
+    src/devices/gnss_device.cpp
+    src/devices/rplidar_device.cpp
+    src/pty_device_server.cpp
     src/health_task.cpp
     src/progress_bar.cpp
     src/run_summary_json.cpp
     src/sd_notify.cpp
-  DEPS strata::rtos_sim strata::hal strata::core yaml-cpp)
+  DEPS strata::rtos_sim strata::sim strata::drivers strata::hal strata::core yaml-cpp)
 target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 
 add_executable(stratad stratad/main.cpp)
 target_link_libraries(stratad PRIVATE strata::apps)
 
 add_executable(strata strata/main.cpp strata/commands.cpp strata/cmd_version.cpp strata/cmd_config.cpp
-                      strata/cmd_run.cpp)
+                      strata/cmd_run.cpp strata/cmd_devsim.cpp strata/cmd_probe.cpp)
 target_link_libraries(strata PRIVATE strata::apps)
 
 install(TARGETS stratad strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES configs/sim-default.yaml configs/jetson.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/strata)
+install(FILES configs/sim-default.yaml configs/jetson.yaml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/strata)
 configure_file(systemd/stratad.service.in ${CMAKE_CURRENT_BINARY_DIR}/stratad.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stratad.service DESTINATION lib/systemd/system)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)

@@ -12,4 +12,9 @@ else()
 endif()
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libyaml-cpp0.7, libgpiod2, libusb-1.0-0, libhidapi-libusb0")
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+
+# The configs in /etc are the administrator's: dpkg keeps local edits on upgrade.
+set(strata_conffiles "${CMAKE_BINARY_DIR}/debian/conffiles")
+file(WRITE ${strata_conffiles} "${CMAKE_INSTALL_FULL_SYSCONFDIR}/strata/jetson.yaml\n${CMAKE_INSTALL_FULL_SYSCONFDIR}/strata/sim-default.yaml\n")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${strata_conffiles})
 include(CPack)

@@ -32,5 +32,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(hal)
+add_subdirectory(drivers)
+add_subdirectory(sim)
 add_subdirectory(rtos_sim)
 add_subdirectory(apps)

@@ -11,4 +11,14 @@ scheduler:
   realtime: true        # SCHED_FIFO (needs CAP_SYS_NICE; the systemd unit grants it)
   lock_memory: true     # mlockall (needs CAP_IPC_LOCK)
   cpu: -1
-devices: []
+devices:
+  - name: lidar0
+    kind: rplidar        # Slamtec RPLIDAR A2M8 on its CP2102 USB adapter
+    port: /dev/ttyUSB0
+    baud: 115200
+    mode: standard
+    period_ms: 5
+  - name: gnss0
+    kind: gnss           # u-blox M8/M9 with UBX NAV-PVT enabled on this port
+    port: /dev/ttyTHS1
+    baud: 115200

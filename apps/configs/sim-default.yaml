@@ -9,4 +9,14 @@ run:
 health:
   period_ms: 1000
   print: true
-devices: []
+devices:
+  - name: lidar0
+    kind: rplidar        # Slamtec RPLIDAR A2: on the sim backend an A2M8 emulator in an 8 m x 5 m room
+    model: a2m8          # a2m8 (115200 baud) | a2m12 (256000)
+    mode: standard       # standard (SCAN, 2 kSa/s) | express (legacy express capsules, 4 kSa/s)
+    period_ms: 5         # driver task period
+  - name: gnss0
+    kind: gnss           # u-blox receiver, UBX NAV-PVT; on the sim backend an emulated receiver
+    quality: standard    # standard (metre-level, correlated) | rtk (centimetre-level)
+    rate_hz: 5
+    period_ms: 20

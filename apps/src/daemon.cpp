@@ -94,7 +94,7 @@ core::InitStatus Daemon::Impl::init() {
   const Duration watchdog = notifier.watchdog_interval();
   if (watchdog.ns > 0 && watchdog / 2 < health_period) health_period = watchdog / 2;
   health = std::make_unique<HealthTask>(*executive, devices, notifier, health_fd,
-                                        config.health.print ? STDOUT_FILENO : -1, config.health.period);
+                                        config.health.print ? STDOUT_FILENO : -1, health_period, config.health.period);
   rtos_sim::TaskSpec spec;
   spec.task = health.get();
   spec.period = health_period;

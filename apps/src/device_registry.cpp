@@ -1,9 +1,15 @@
 #include "strata/apps/device_runtime.hpp"
 
+#include "devices/gnss_device.hpp"
+#include "devices/rplidar_device.hpp"
+
 namespace strata::apps {
 
 const std::vector<DeviceKind>& device_kinds() {
-  static const std::vector<DeviceKind> kinds = {};
+  static const std::vector<DeviceKind> kinds = {
+      {"gnss", "u-blox GNSS receiver (UBX NAV-PVT) on a serial port", &make_gnss_device},
+      {"rplidar", "Slamtec RPLIDAR A2 (A2M8/A2M12) on a serial port", &make_rplidar_device},
+  };
   return kinds;
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 
 #include "strata/core/alloc_guard.hpp"
@@ -9,13 +10,14 @@
 namespace strata::apps {
 
 HealthTask::HealthTask(const rtos_sim::Executive& executive, std::span<const std::unique_ptr<DeviceRuntime>> devices,
-                       SystemdNotifier& notifier, int health_fd, int print_fd, core::Duration report_period)
+                       SystemdNotifier& notifier, int health_fd, int print_fd, core::Duration task_period,
+                       core::Duration report_period)
     : executive_(executive),
       devices_(devices),
       notifier_(notifier),
       health_fd_(health_fd),
       print_fd_(print_fd),
-      report_period_(report_period),
+      runs_per_report_(task_period.ns > 0 ? std::max<std::int64_t>(1, (report_period.ns + task_period.ns / 2) / task_period.ns) : 1),
       last_samples_(devices.size(), 0),
       last_busy_(kMaxReportedTasks) {}
 
@@ -34,13 +36,12 @@ void HealthTask::write_all(int fd, std::string_view text) {
 
 void HealthTask::step(core::Timestamp now) {
   notifier_.watchdog();  // every run: the task's period is at most half the watchdog interval
-  if (!started_) {
-    started_ = true;
+  if (runs_++ == 0) {  // the first run sets the baseline for rates and loads
     last_report_ = now;
     for (std::size_t i = 0; i < devices_.size(); ++i) last_samples_[i] = devices_[i]->health().samples;
     return;
   }
-  if (now - last_report_ >= report_period_) report(now);
+  if ((runs_ - 1) % runs_per_report_ == 0) report(now);
 }
 
 void HealthTask::report(core::Timestamp now) {

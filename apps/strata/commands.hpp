@@ -16,5 +16,7 @@ const std::vector<Command>& commands();
 int cmd_version(int argc, char** argv);
 int cmd_config(int argc, char** argv);
 int cmd_run(int argc, char** argv);
+int cmd_devsim(int argc, char** argv);
+int cmd_probe(int argc, char** argv);
 
 }  // namespace strata::cli

@@ -55,6 +55,54 @@ TEST(Daemon, SixtySimulatedSecondsWithoutAllocation) {
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json.tmp"));
 }
 
+// The same promise with a device: the RPLIDAR A2 driver against its emulator for 60 simulated seconds.
+TEST(Daemon, SixtySimulatedSecondsWithRplidarWithoutAllocation) {
+  const auto out = fresh_dir("daemon60_rplidar");
+  auto config = sim_config(out, 60.0);
+  YAML::Node settings = YAML::Load("{model: a2m8, mode: standard, period_ms: 5}");
+  config.devices.push_back(DeviceConfig{"lidar0", "rplidar", settings});
+  auto daemon = Daemon::create(config);
+  ASSERT_TRUE(daemon.ok()) << daemon.error().message;
+  std::atomic<bool> stop{false};
+  const auto summary = daemon.value()->run(stop);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_EQ(summary.value().allocations_after_startup, 0u);
+  EXPECT_EQ(summary.value().ran_for, core::Duration::seconds(60));
+  EXPECT_EQ(summary.value().deadline_misses, 0u);
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_NE(json.find("lidar0"), std::string::npos);
+  EXPECT_NE(json.find("\"allocations_after_startup\": 0"), std::string::npos);
+}
+
+TEST(Daemon, SameSeedSameHealthLogWithRplidar) {
+  auto run_once = [](const std::string& name) {
+    const auto out = fresh_dir(name);
+    auto config = sim_config(out, 5.0);
+    config.devices.push_back(DeviceConfig{"lidar0", "rplidar", YAML::Load("{mode: express}")});
+    auto daemon = Daemon::create(config);
+    EXPECT_TRUE(daemon.ok());
+    std::atomic<bool> stop{false};
+    EXPECT_TRUE(daemon.value()->run(stop).ok());
+    return read_file(out / "health.jsonl");
+  };
+  const std::string a = run_once("det_lidar_a");
+  EXPECT_NE(a.find("lidar0"), std::string::npos);
+  EXPECT_EQ(a, run_once("det_lidar_b"));
+}
+
+TEST(Daemon, RplidarSettingsAreChecked) {
+  const auto out = fresh_dir("daemon_rplidar_bad");
+  auto config = sim_config(out, 1.0);
+  config.devices.push_back(DeviceConfig{"lidar0", "rplidar", YAML::Load("{mode: turbo}")});
+  auto bad_mode = Daemon::create(config);
+  ASSERT_FALSE(bad_mode.ok());
+  EXPECT_NE(bad_mode.error().message.find("mode"), std::string::npos);
+  config.devices.back().settings = YAML::Load("{bauds: 115200}");
+  auto typo = Daemon::create(config);
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.error().message.find("bauds"), std::string::npos);
+}
+
 TEST(Daemon, StopRequestEndsAnUnboundedRun) {
   const auto out = fresh_dir("daemon_stop");
   auto daemon = Daemon::create(sim_config(out, 0.0));  // no duration: runs until asked to stop

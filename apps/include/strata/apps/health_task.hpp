@@ -21,8 +21,11 @@ class HealthTask final : public core::Task {
   static constexpr std::size_t kMaxReportedTasks = 64;  // SimExecutive's task capacity
 
   // health_fd: an open file for health.jsonl; print_fd: -1 for none (e.g. STDOUT_FILENO).
+  // task_period: how often the executive runs this task (at most half the watchdog interval);
+  // a report is written every report_period, counted in runs so thread wake-up jitter cannot skip one.
   HealthTask(const rtos_sim::Executive& executive, std::span<const std::unique_ptr<DeviceRuntime>> devices,
-             SystemdNotifier& notifier, int health_fd, int print_fd, core::Duration report_period);
+             SystemdNotifier& notifier, int health_fd, int print_fd, core::Duration task_period,
+             core::Duration report_period);
 
   std::string_view name() const override { return "health"; }
   void step(core::Timestamp now) override;
@@ -38,8 +41,8 @@ class HealthTask final : public core::Task {
   SystemdNotifier& notifier_;
   int health_fd_;
   int print_fd_;
-  core::Duration report_period_;
-  bool started_ = false;
+  std::uint64_t runs_per_report_;
+  std::uint64_t runs_ = 0;
   core::Timestamp last_report_{};
   std::vector<std::uint64_t> last_samples_;    // sized at construction
   std::vector<core::Duration> last_busy_;      // sized at construction

@@ -1,0 +1,126 @@
+#include "gnss_device.hpp"
+
+#include <atomic>
+
+#include "strata/drivers/gnss/gnss_driver.hpp"
+#include "strata/hal/linux/serial.hpp"
+#include "strata/hal/soft/soft_serial_port.hpp"
+#include "strata/sim/ubx_gnss_emulator.hpp"
+
+namespace strata::apps {
+
+namespace {
+namespace gnss = drivers::gnss;
+
+constexpr int kDriverPriority = 15;
+constexpr int kConsumerPriority = 10;
+constexpr core::Duration kDriverCost = core::Duration::microseconds(30);
+constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(100);
+constexpr core::Duration kConsumerCost = core::Duration::microseconds(10);
+
+// Drains the fix queue until the estimator takes over that role; counts what it saw.
+class FixConsumer final : public core::Task {
+ public:
+  FixConsumer(std::string name, gnss::GnssDriver::Queue& queue) : name_(std::move(name)), queue_(queue) {}
+  std::string_view name() const override { return name_; }
+  void step(core::Timestamp) override {
+    while (queue_.try_pop(latest_)) fixes_.fetch_add(1, std::memory_order_relaxed);
+  }
+
+ private:
+  std::string name_;
+  gnss::GnssDriver::Queue& queue_;
+  gnss::GnssFix latest_;
+  std::atomic<std::uint64_t> fixes_{0};
+};
+
+class GnssDevice final : public DeviceRuntime {
+ public:
+  GnssDevice(std::string name, std::unique_ptr<sim::UbxGnssEmulator> emulator, std::unique_ptr<hal::SerialPort> port,
+             core::Duration period)
+      : name_(std::move(name)),
+        emulator_(std::move(emulator)),
+        port_(std::move(port)),
+        driver_(std::make_unique<gnss::GnssDriver>(name_ + ".driver", *port_)),
+        consumer_(std::make_unique<FixConsumer>(name_ + ".consumer", driver_->fixes())),
+        period_(period) {}
+
+  std::string_view name() const override { return name_; }
+  std::string_view kind() const override { return "gnss"; }
+
+  core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
+    rtos_sim::TaskSpec driver;
+    driver.task = driver_.get();
+    driver.period = period_;
+    driver.priority = kDriverPriority;
+    driver.cost = kDriverCost;
+    STRATA_CHECK(executive.add_task(driver));
+    rtos_sim::TaskSpec consumer;
+    consumer.task = consumer_.get();
+    consumer.period = kConsumerPeriod;
+    consumer.priority = kConsumerPriority;
+    consumer.cost = kConsumerCost;
+    STRATA_CHECK(executive.add_task(consumer));
+    return core::Ok{};
+  }
+
+  DeviceHealth health() const override {
+    const gnss::GnssStats s = driver_->stats();
+    return DeviceHealth{s.fixes, s.queue_drops, s.errors(), s.connected};
+  }
+
+  void shutdown() override {}  // the receiver needs no command to stop
+
+ private:
+  std::string name_;
+  std::unique_ptr<sim::UbxGnssEmulator> emulator_;
+  std::unique_ptr<hal::SerialPort> port_;
+  std::unique_ptr<gnss::GnssDriver> driver_;
+  std::unique_ptr<FixConsumer> consumer_;
+  core::Duration period_;
+};
+
+}  // namespace
+
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceConfig& config,
+                                                                  const DeviceContext& context) {
+  const ConfigReader r(context.source, "devices." + config.name);
+  const YAML::Node& s = config.settings;
+  STRATA_CHECK(r.only_keys(s, {"port", "baud", "period_ms", "quality", "rate_hz", "latitude_deg", "longitude_deg",
+                               "height_m"}));
+  STRATA_TRY(baud, r.integer_or(s, "baud", 115200, 1200, 4000000));
+  STRATA_TRY(period_ms, r.integer_or(s, "period_ms", 20, 1, 200));
+  STRATA_TRY(port_path, r.string_or(s, "port", ""));
+  const core::Duration period = core::Duration::milliseconds(period_ms);
+
+  if (context.backend == Backend::sim) {
+    sim::GnssEmulatorConfig emulator_config;
+    emulator_config.baud = static_cast<std::uint32_t>(baud);
+    emulator_config.seed = context.seed;
+    STRATA_TRY(quality, r.string_or(s, "quality", "standard"));
+    if (quality == "rtk") {
+      emulator_config.quality = sim::GnssQuality::rtk_fixed;
+    } else if (quality != "standard") {
+      return r.error(s["quality"], "quality", "must be 'standard' or 'rtk', got '" + quality + "'");
+    }
+    STRATA_TRY(rate_hz, r.number_or(s, "rate_hz", 5.0, 0.1, 25.0));
+    STRATA_TRY(latitude, r.number_or(s, "latitude_deg", emulator_config.latitude_deg, -89.0, 89.0));
+    STRATA_TRY(longitude, r.number_or(s, "longitude_deg", emulator_config.longitude_deg, -180.0, 180.0));
+    STRATA_TRY(height, r.number_or(s, "height_m", emulator_config.height_ellipsoid_m, -500.0, 9000.0));
+    emulator_config.rate_hz = rate_hz;
+    emulator_config.latitude_deg = latitude;
+    emulator_config.longitude_deg = longitude;
+    emulator_config.height_ellipsoid_m = height;
+    auto emulator = std::make_unique<sim::UbxGnssEmulator>(emulator_config);
+    auto port = std::make_unique<hal::soft::SoftSerialPort>(port_path.empty() ? "sim:" + config.name : port_path,
+                                                            *context.clock, *emulator, static_cast<std::uint32_t>(baud));
+    return std::unique_ptr<DeviceRuntime>(
+        std::make_unique<GnssDevice>(config.name, std::move(emulator), std::move(port), period));
+  }
+  if (port_path.empty()) return r.error(s, "port", "missing (the receiver's tty, e.g. /dev/ttyTHS1)");
+  auto opened = hal::linux_backend::open_serial(hal::SerialConfig{port_path, static_cast<std::uint32_t>(baud)});
+  if (!opened.ok()) return core::InitError{opened.error().code, "gnss " + config.name + ": " + opened.error().message};
+  return std::unique_ptr<DeviceRuntime>(std::make_unique<GnssDevice>(config.name, nullptr, std::move(opened).value(), period));
+}
+
+}  // namespace strata::apps

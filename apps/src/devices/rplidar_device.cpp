@@ -1,0 +1,145 @@
+#include "rplidar_device.hpp"
+
+#include <atomic>
+
+#include "strata/drivers/rplidar/driver.hpp"
+#include "strata/hal/linux/serial.hpp"
+#include "strata/hal/soft/soft_serial_port.hpp"
+#include "strata/sim/rplidar_emulator.hpp"
+
+namespace strata::apps {
+
+namespace {
+namespace rp = drivers::rplidar;
+
+constexpr int kDriverPriority = 20;
+constexpr int kConsumerPriority = 10;
+constexpr core::Duration kDriverCost = core::Duration::microseconds(60);
+constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(50);
+constexpr core::Duration kConsumerCost = core::Duration::microseconds(20);
+
+// Drains the revolution queue until the estimator takes over that role; counts what it saw.
+class RevolutionConsumer final : public core::Task {
+ public:
+  RevolutionConsumer(std::string name, rp::RplidarDriver::RevolutionQueue& queue)
+      : name_(std::move(name)), queue_(queue) {}
+  std::string_view name() const override { return name_; }
+  void step(core::Timestamp /*now*/) override {
+    while (queue_.try_pop(latest_)) revolutions_.fetch_add(1, std::memory_order_relaxed);
+  }
+  std::uint64_t revolutions() const { return revolutions_.load(std::memory_order_relaxed); }
+
+ private:
+  std::string name_;
+  rp::RplidarDriver::RevolutionQueue& queue_;
+  rp::Revolution latest_;
+  std::atomic<std::uint64_t> revolutions_{0};
+};
+
+class RplidarDevice final : public DeviceRuntime {
+ public:
+  RplidarDevice(std::string name, std::unique_ptr<sim::RplidarEmulator> emulator, std::unique_ptr<hal::SerialPort> port,
+                const core::Clock& clock, const rp::DriverConfig& driver_config, core::Duration period)
+      : name_(std::move(name)),
+        task_name_(name_ + ".driver"),
+        emulator_(std::move(emulator)),
+        port_(std::move(port)),
+        driver_(std::make_unique<rp::RplidarDriver>(*port_, clock, with_task_name(driver_config))),
+        consumer_(std::make_unique<RevolutionConsumer>(name_ + ".consumer", driver_->revolutions())),
+        period_(period) {}
+
+  std::string_view name() const override { return name_; }
+  std::string_view kind() const override { return "rplidar"; }
+
+  core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
+    rtos_sim::TaskSpec driver;
+    driver.task = driver_.get();
+    driver.period = period_;
+    driver.priority = kDriverPriority;
+    driver.cost = kDriverCost;
+    STRATA_CHECK(executive.add_task(driver));
+    rtos_sim::TaskSpec consumer;
+    consumer.task = consumer_.get();
+    consumer.period = kConsumerPeriod;
+    consumer.priority = kConsumerPriority;
+    consumer.cost = kConsumerCost;
+    STRATA_CHECK(executive.add_task(consumer));
+    return core::Ok{};
+  }
+
+  DeviceHealth health() const override {
+    const rp::DriverCounters c = driver_->counters();
+    DeviceHealth h;
+    h.samples = c.samples;
+    h.drops = c.revolution_drops;
+    h.errors = c.protocol_errors + c.timeouts + c.io_errors;
+    h.connected = c.state == rp::DriverState::scanning;
+    return h;
+  }
+
+  void shutdown() override { driver_->shutdown(); }
+
+ private:
+  rp::DriverConfig with_task_name(rp::DriverConfig c) const {
+    c.task_name = task_name_;
+    return c;
+  }
+
+  std::string name_;
+  std::string task_name_;
+  // Declaration order is destruction order in reverse: the driver goes before the port and the device.
+  std::unique_ptr<sim::RplidarEmulator> emulator_;
+  std::unique_ptr<hal::SerialPort> port_;
+  std::unique_ptr<rp::RplidarDriver> driver_;
+  std::unique_ptr<RevolutionConsumer> consumer_;
+  core::Duration period_;
+};
+}  // namespace
+
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const DeviceConfig& config,
+                                                                     const DeviceContext& context) {
+  const ConfigReader r(context.source, "devices." + config.name);
+  const YAML::Node& s = config.settings;
+  STRATA_CHECK(r.only_keys(s, {"port", "baud", "model", "mode", "period_ms"}));
+  STRATA_TRY(model_name, r.string_or(s, "model", "a2m8"));
+  sim::RplidarModel model = sim::RplidarModel::a2m8;
+  if (model_name == "a2m12") {
+    model = sim::RplidarModel::a2m12;
+  } else if (model_name != "a2m8") {
+    return r.error(s["model"], "model", "must be 'a2m8' or 'a2m12', got '" + model_name + "'");
+  }
+  // The model's native rate unless told otherwise (A2M8 115200, A2M12 256000).
+  STRATA_TRY(baud, r.integer_or(s, "baud", model == sim::RplidarModel::a2m12 ? 256000 : 115200, 1200, 4000000));
+  STRATA_TRY(mode_name, r.string_or(s, "mode", "standard"));
+  rp::DriverConfig driver_config;
+  if (mode_name == "express") {
+    driver_config.mode = rp::ScanMode::express;
+  } else if (mode_name != "standard") {
+    return r.error(s["mode"], "mode", "must be 'standard' or 'express', got '" + mode_name + "'");
+  }
+  driver_config.baud = static_cast<std::uint32_t>(baud);
+  STRATA_TRY(period_ms, r.integer_or(s, "period_ms", 5, 1, 50));
+  STRATA_TRY(port_path, r.string_or(s, "port", ""));
+  const core::Duration period = core::Duration::milliseconds(period_ms);
+
+  if (context.backend == Backend::sim) {
+    sim::RplidarEmulatorConfig emulator_config;
+    emulator_config.model = model;
+    emulator_config.seed = context.seed;
+    auto emulator = std::make_unique<sim::RplidarEmulator>(emulator_config);
+    auto port = std::make_unique<hal::soft::SoftSerialPort>(port_path.empty() ? "sim:" + config.name : port_path,
+                                                            *context.clock, *emulator,
+                                                            static_cast<std::uint32_t>(baud));
+    return std::unique_ptr<DeviceRuntime>(std::make_unique<RplidarDevice>(
+        config.name, std::move(emulator), std::move(port), *context.clock, driver_config, period));
+  }
+  if (port_path.empty()) return r.error(s, "port", "missing (the tty of the lidar, e.g. /dev/ttyUSB0)");
+  auto opened = hal::linux_backend::open_serial(hal::SerialConfig{port_path, static_cast<std::uint32_t>(baud)});
+  if (!opened.ok()) {
+    return core::InitError{opened.error().code, "rplidar " + config.name + ": " + opened.error().message};
+  }
+  return std::unique_ptr<DeviceRuntime>(std::make_unique<RplidarDevice>(
+      config.name, nullptr, std::move(opened).value(), *context.clock, driver_config, period));
+}
+
+}  // namespace strata::apps

@@ -1,0 +1,107 @@
+#include <signal.h>
+#include <time.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "commands.hpp"
+#include "strata/core/clock.hpp"
+#include "strata/drivers/gnss/gnss_driver.hpp"
+#include "strata/hal/linux/serial.hpp"
+
+namespace strata::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_probe_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
+
+int usage(FILE* out) {
+  std::fputs(
+      "usage: strata probe gnss --port PATH [--baud N] [--count N]\n"
+      "Talks to a u-blox receiver (or anything that speaks UBX): prints one line per NAV-PVT solution\n"
+      "(time of week, fix, satellites, latitude, longitude, height, accuracies) for N solutions\n"
+      "(default 10), then the error counters.\n",
+      out);
+  return out == stdout ? 0 : 2;
+}
+
+const char* fix_name(drivers::gnss::FixType t) {
+  switch (t) {
+    case drivers::gnss::FixType::none: return "none";
+    case drivers::gnss::FixType::dead_reckoning: return "dr";
+    case drivers::gnss::FixType::fix_2d: return "2d";
+    case drivers::gnss::FixType::fix_3d: return "3d";
+    case drivers::gnss::FixType::gnss_dead_reckoning: return "3d+dr";
+    case drivers::gnss::FixType::time_only: return "time";
+  }
+  return "?";
+}
+
+int probe_gnss(const std::string& port_path, long baud, long count) {
+  auto port = hal::linux_backend::open_serial(hal::SerialConfig{port_path, static_cast<std::uint32_t>(baud)});
+  if (!port.ok()) {
+    std::fprintf(stderr, "strata: %s\n", port.error().message.c_str());
+    return 1;
+  }
+  const core::MonotonicClock clock;
+  drivers::gnss::GnssDriver driver("gnss", *port.value());
+  std::printf("# itow_ms fix carrier sats latitude_deg longitude_deg height_m h_acc_m v_acc_m\n");
+  long printed = 0;
+  const core::Timestamp start = clock.now();
+  while (printed < count && !g_stop.load()) {
+    driver.step(clock.now());
+    drivers::gnss::GnssFix fix;
+    while (printed < count && driver.fixes().try_pop(fix)) {
+      const auto& p = fix.pvt;
+      std::printf("%u %s %d %u %.8f %.8f %.3f %.3f %.3f\n", p.itow_ms, fix_name(p.fix_type),
+                  static_cast<int>(p.carrier), p.satellites, p.latitude_deg, p.longitude_deg, p.height_ellipsoid_m,
+                  p.horizontal_accuracy_m, p.vertical_accuracy_m);
+      ++printed;
+    }
+    std::fflush(stdout);
+    if (printed == 0 && (clock.now() - start).to_seconds() > 5.0) {
+      std::fprintf(stderr, "strata: gnss %s: no UBX NAV-PVT in 5 s (wrong baud, or NAV-PVT not enabled?)\n",
+                   port_path.c_str());
+      break;
+    }
+    const timespec pause{0, 10'000'000};
+    nanosleep(&pause, nullptr);
+  }
+  const auto s = driver.stats();
+  std::printf("# solutions %llu, checksum errors %llu, discarded bytes %llu, parse errors %llu, read errors %llu\n",
+              static_cast<unsigned long long>(s.fixes), static_cast<unsigned long long>(s.checksum_errors),
+              static_cast<unsigned long long>(s.discarded_bytes), static_cast<unsigned long long>(s.parse_errors),
+              static_cast<unsigned long long>(s.read_errors));
+  return printed == count ? 0 : 1;
+}
+
+}  // namespace
+
+int cmd_probe(int argc, char** argv) {
+  if (argc < 1 || std::strcmp(argv[0], "--help") == 0) return usage(argc < 1 ? stderr : stdout);
+  const std::string device = argv[0];
+  std::string port;
+  long baud = 115200, count = 10;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (i + 1 >= argc) return usage(stderr);
+    const char* value = argv[++i];
+    if (arg == "--port") port = value;
+    else if (arg == "--baud") baud = std::strtol(value, nullptr, 10);
+    else if (arg == "--count") count = std::strtol(value, nullptr, 10);
+    else return usage(stderr);
+  }
+  if (port.empty() || baud <= 0 || count <= 0) return usage(stderr);
+  struct sigaction action {};
+  action.sa_handler = on_probe_signal;
+  sigaction(SIGINT, &action, nullptr);
+  if (device == "gnss") return probe_gnss(port, baud, count);
+  std::fprintf(stderr, "strata: probe knows gnss, not '%s'\n", device.c_str());
+  return 2;
+}
+
+}  // namespace strata::cli

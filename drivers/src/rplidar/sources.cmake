@@ -1,0 +1,4 @@
+list(APPEND STRATA_DRIVERS_RPLIDAR_SOURCES
+  src/rplidar/protocol.cpp
+  src/rplidar/decoder.cpp
+  src/rplidar/driver.cpp)

@@ -1,0 +1,55 @@
+#pragma once
+// A u-blox GNSS receiver on a serial line: sends UBX NAV-PVT at its navigation rate with position
+// errors of the chosen quality (standard: metre-level and slowly varying; RTK fixed: centimetres),
+// no-fix solutions during configured outages, and time of week from the simulated clock. Its encoder
+// is written independently of the driver's decoder (field by field at the documented offsets).
+#include <cstdint>
+
+#include "strata/core/random.hpp"
+#include "strata/core/static_vector.hpp"
+#include "strata/hal/soft/fault_injector.hpp"
+#include "strata/hal/soft/soft_serial_port.hpp"
+
+namespace strata::sim {
+
+enum class GnssQuality : std::uint8_t { standard, rtk_fixed };
+
+struct GnssEmulatorConfig {
+  std::uint32_t baud = 115200;
+  double rate_hz = 5.0;
+  GnssQuality quality = GnssQuality::standard;
+  double latitude_deg = 47.3977;   // the antenna's true position at t = 0
+  double longitude_deg = 8.5456;
+  double height_ellipsoid_m = 488.0;
+  double velocity_east_mps = 0.0;  // constant true velocity (ENU)
+  double velocity_north_mps = 0.0;
+  double velocity_up_mps = 0.0;
+  core::StaticVector<hal::soft::TimeWindow, 8> outages;  // no fix inside (still sending)
+  std::uint64_t seed = 1;
+};
+
+class UbxGnssEmulator final : public hal::soft::SerialEmulator {
+ public:
+  explicit UbxGnssEmulator(const GnssEmulatorConfig& config);
+
+  std::uint32_t device_baud() const override { return config_.baud; }
+  void on_host_bytes(std::span<const std::uint8_t> bytes, core::Timestamp now) override;
+  void on_modem_lines(bool, bool, core::Timestamp) override {}
+  void produce(core::Timestamp now, hal::soft::SerialTxSink& line) override;
+
+  // The true antenna position at t (for tests): latitude, longitude (deg), ellipsoidal height (m).
+  void truth_at(core::Timestamp t, double& latitude_deg, double& longitude_deg, double& height_m) const;
+  std::uint64_t epochs_sent() const { return epoch_; }
+  std::uint64_t host_bytes_ignored() const { return host_bytes_; }
+
+ private:
+  void encode_epoch(core::Timestamp t, std::uint8_t* frame);
+
+  GnssEmulatorConfig config_;
+  core::Rng rng_;
+  std::uint64_t epoch_ = 0;
+  double error_east_m_ = 0.0, error_north_m_ = 0.0, error_up_m_ = 0.0;  // correlated position error
+  std::uint64_t host_bytes_ = 0;
+};
+
+}  // namespace strata::sim

@@ -1,0 +1,1 @@
+list(APPEND STRATA_SIM_GNSS_SOURCES src/gnss/ubx_gnss_emulator.cpp)

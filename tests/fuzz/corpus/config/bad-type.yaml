@@ -1,0 +1,3 @@
+output_dir: o
+health:
+  period_ms: fast

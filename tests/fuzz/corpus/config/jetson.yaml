@@ -1,0 +1,14 @@
+# A Jetson-class board with its sensors on the Linux backend. Paths follow a typical carrier board;
+# `strata config check` validates this file, stratad --config runs it.
+backend: linux
+output_dir: /var/lib/strata
+run:
+  duration_s: 0         # run until systemd stops the service
+health:
+  period_ms: 1000
+  print: false          # journald gets the summary; health.jsonl has every report
+scheduler:
+  realtime: true        # SCHED_FIFO (needs CAP_SYS_NICE; the systemd unit grants it)
+  lock_memory: true     # mlockall (needs CAP_IPC_LOCK)
+  cpu: -1
+devices: []

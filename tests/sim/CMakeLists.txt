@@ -1,0 +1,2 @@
+include(gnss_tests.cmake)
+include(rplidar_tests.cmake)
