@@ -1,2 +1,3 @@
+include(gimbal_tests.cmake)
 include(gnss_tests.cmake)
 include(rplidar_tests.cmake)

@@ -1,0 +1,1 @@
+list(APPEND STRATA_SIM_GIMBAL_SOURCES src/gimbal/dronecan_gimbal_emulator.cpp)
