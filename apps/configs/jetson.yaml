@@ -22,3 +22,10 @@ devices:
     kind: gnss           # u-blox M8/M9 with UBX NAV-PVT enabled on this port
     port: /dev/ttyTHS1
     baud: 115200
+  - name: cam0
+    kind: gimbal         # gimbal on CAN (DroneCAN, 1 Mbit/s: ip link set can0 type can bitrate 1000000 up)
+    can: can0
+    video: /dev/video0
+    width: 1920
+    height: 1080
+    fps: 2

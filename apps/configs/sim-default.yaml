@@ -20,3 +20,8 @@ devices:
     quality: standard    # standard (metre-level, correlated) | rtk (centimetre-level)
     rate_hz: 5
     period_ms: 20
+  - name: cam0
+    kind: gimbal         # DroneCAN gimbal holding nadir + camera; on sim an emulated node and a test pattern
+    width: 1920
+    height: 1080
+    fps: 2

@@ -165,7 +165,6 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
   core::AllocationGuard::thaw();
   d.notifier.stopping();
 
-  for (auto& device : d.devices) device->shutdown();
   summary.ran_for = d.executive->elapsed();
   summary.health_reports = d.health->reports();
   for (std::size_t i = 0; i < d.executive->task_count(); ++i) {
@@ -174,7 +173,10 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
   if (::fsync(d.health_fd) != 0 && errno != EINVAL) {
     return core::os_error("health log " + (d.config.output_dir / "health.jsonl").string(), "fsync", errno);
   }
-  STRATA_CHECK(write_run_summary(d.config, *d.executive, d.devices, summary));
+  // The summary records the devices as they ran; then they are put in a safe state.
+  const core::InitStatus written = write_run_summary(d.config, *d.executive, d.devices, summary);
+  for (auto& device : d.devices) device->shutdown();
+  if (!written.ok()) return written.error();
   return summary;
 }
 

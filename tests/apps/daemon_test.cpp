@@ -74,6 +74,43 @@ TEST(Daemon, SixtySimulatedSecondsWithRplidarWithoutAllocation) {
   EXPECT_NE(json.find("\"allocations_after_startup\": 0"), std::string::npos);
 }
 
+// The shipped simulated default, every emulated device in it, for its full 60 s: each device at its
+// rate, nothing allocated after start-up, no deadline missed, no error, and no drop but the one camera
+// frame captured before the gimbal's first attitude sample.
+TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
+  auto loaded = load_config(STRATA_SOURCE_DIR "/apps/configs/sim-default.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  DaemonConfig config = loaded.value();
+  config.output_dir = fresh_dir("daemon_sim_default");
+  config.health.print = false;
+  ASSERT_GE(config.devices.size(), 3u);
+  auto daemon = Daemon::create(config);
+  ASSERT_TRUE(daemon.ok()) << daemon.error().message;
+  std::atomic<bool> stop{false};
+  const auto summary = daemon.value()->run(stop);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_EQ(summary.value().ran_for, core::Duration::seconds(60));
+  EXPECT_EQ(summary.value().allocations_after_startup, 0u);
+  EXPECT_EQ(summary.value().deadline_misses, 0u);
+  // The last health line has every device's rate over its last second.
+  const std::string health = read_file(config.output_dir / "health.jsonl");
+  const std::string last = health.substr(health.rfind('\n', health.size() - 2) + 1);
+  EXPECT_NE(last.find("{\"name\":\"lidar0\",\"rate_hz\":2000.000"), std::string::npos) << last;
+  EXPECT_NE(last.find("{\"name\":\"gnss0\",\"rate_hz\":5.000"), std::string::npos) << last;
+  EXPECT_NE(last.find("{\"name\":\"cam0\",\"rate_hz\":2.000"), std::string::npos) << last;
+  const std::string json = read_file(config.output_dir / "summary.json");
+  auto device_line = [&json](const std::string& name) {
+    const std::size_t at = json.find("{\"name\": \"" + name + "\"");
+    return at == std::string::npos ? std::string() : json.substr(at, json.find('}', at) - at + 1);
+  };
+  EXPECT_NE(device_line("lidar0").find("\"drops\": 0, \"errors\": 0, \"connected\": true"), std::string::npos)
+      << device_line("lidar0");
+  EXPECT_NE(device_line("gnss0").find("\"samples\": 300, \"drops\": 0, \"errors\": 0, \"connected\": true"),
+            std::string::npos) << device_line("gnss0");
+  EXPECT_NE(device_line("cam0").find("\"samples\": 119, \"drops\": 1, \"errors\": 0, \"connected\": true"),
+            std::string::npos) << device_line("cam0");
+}
+
 TEST(Daemon, SameSeedSameHealthLogWithRplidar) {
   auto run_once = [](const std::string& name) {
     const auto out = fresh_dir(name);

@@ -1,0 +1,191 @@
+#include "strata/apps/devices/bmi055_device.hpp"
+
+#include <atomic>
+
+#include "strata/drivers/bmi055/driver.hpp"
+#include "strata/hal/linux/gpio.hpp"
+#include "strata/hal/linux/i2c.hpp"
+#include "strata/hal/linux/spi.hpp"
+#include "strata/hal/soft/soft_bus_device.hpp"
+#include "strata/hal/soft/soft_gpio_line.hpp"
+#include "strata/sim/bmi055_emulator.hpp"
+
+namespace strata::apps {
+
+namespace {
+namespace bmi = drivers::bmi055;
+
+constexpr int kDriverPriority = 30;  // above the lidar: the accel FIFO holds only 16 ms
+constexpr int kConsumerPriority = 10;
+constexpr core::Duration kDriverCost = core::Duration::microseconds(30);
+constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(10);  // the queue holds 128 ms
+constexpr core::Duration kConsumerCost = core::Duration::microseconds(10);
+
+// Drains the sample queue and counts, until the estimator takes over that role.
+class SampleConsumer final : public core::Task {
+ public:
+  SampleConsumer(std::string name, bmi::Bmi055Driver::SampleQueue& queue) : name_(std::move(name)), queue_(queue) {}
+  std::string_view name() const override { return name_; }
+  void step(core::Timestamp /*now*/) override {
+    bmi::ImuSample s;
+    while (queue_.try_pop(s)) {
+      auto& counter = s.sensor == bmi::ImuSensor::accel ? accel_ : gyro_;
+      counter.store(counter.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    }
+  }
+  std::uint64_t accel() const { return accel_.load(std::memory_order_relaxed); }
+  std::uint64_t gyro() const { return gyro_.load(std::memory_order_relaxed); }
+
+ private:
+  std::string name_;
+  bmi::Bmi055Driver::SampleQueue& queue_;
+  std::atomic<std::uint64_t> accel_{0};
+  std::atomic<std::uint64_t> gyro_{0};
+};
+
+struct Hardware {
+  std::unique_ptr<sim::Bmi055Emulator> emulator;  // sim only
+  std::unique_ptr<hal::BusDevice> accel;
+  std::unique_ptr<hal::BusDevice> gyro;
+  std::unique_ptr<hal::GpioLine> drdy;  // may be null: polling
+};
+
+class Bmi055Device final : public DeviceRuntime {
+ public:
+  Bmi055Device(std::string name, Hardware hw, const core::Clock& clock, core::Duration period)
+      : name_(std::move(name)),
+        hw_(std::move(hw)),
+        driver_(std::make_unique<bmi::Bmi055Driver>(name_, *hw_.accel, *hw_.gyro, hw_.drdy.get(), clock)),
+        consumer_(std::make_unique<SampleConsumer>(name_ + ".consumer", driver_->samples())),
+        period_(period) {}
+
+  std::string_view name() const override { return name_; }
+  std::string_view kind() const override { return "bmi055"; }
+
+  core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
+    rtos_sim::TaskSpec driver;
+    driver.task = driver_.get();
+    driver.period = period_;
+    driver.priority = kDriverPriority;
+    driver.cost = kDriverCost;
+    STRATA_CHECK(executive.add_task(driver));
+    rtos_sim::TaskSpec consumer;
+    consumer.task = consumer_.get();
+    consumer.period = kConsumerPeriod;
+    consumer.priority = kConsumerPriority;
+    consumer.cost = kConsumerCost;
+    STRATA_CHECK(executive.add_task(consumer));
+    return core::Ok{};
+  }
+
+  DeviceHealth health() const override {
+    const bmi::Bmi055Stats s = driver_->stats();
+    DeviceHealth h;
+    h.samples = s.accel_samples + s.gyro_samples;
+    h.drops = s.queue_drops;
+    h.errors = s.error_count - s.queue_drops;  // drops are reported on their own
+    h.connected = s.state == bmi::Bmi055State::read_fifo;
+    return h;
+  }
+
+  void shutdown() override { driver_->shutdown(); }
+
+  const bmi::Bmi055Driver& driver() const { return *driver_; }
+  const SampleConsumer& consumer() const { return *consumer_; }
+
+ private:
+  std::string name_;
+  // Destroyed in reverse: the consumer and driver before the buses and the emulator they use.
+  Hardware hw_;
+  std::unique_ptr<bmi::Bmi055Driver> driver_;
+  std::unique_ptr<SampleConsumer> consumer_;
+  core::Duration period_;
+};
+
+core::InitError named(const DeviceConfig& config, const core::InitError& e) {
+  return core::InitError{e.code, "bmi055 " + config.name + ": " + e.message};
+}
+
+}  // namespace
+
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const DeviceConfig& config,
+                                                                    const DeviceContext& context) {
+  const ConfigReader r(context.source, "devices." + config.name);
+  const YAML::Node& s = config.settings;
+  STRATA_CHECK(r.only_keys(s, {"bus", "accel_path", "gyro_path", "accel_address", "gyro_address", "spi_speed_hz",
+                               "drdy_chip", "drdy_line", "period_ms"}));
+  STRATA_TRY(bus, r.string_or(s, "bus", "spi"));
+  if (bus != "spi" && bus != "i2c") return r.error(s["bus"], "bus", "must be 'spi' or 'i2c', got '" + bus + "'");
+  const bool spi = bus == "spi";
+  STRATA_TRY(accel_path, r.string_or(s, "accel_path", ""));
+  STRATA_TRY(gyro_path, r.string_or(s, "gyro_path", ""));
+  STRATA_TRY(accel_address, r.integer_or(s, "accel_address", 0x18, 0x08, 0x77));
+  STRATA_TRY(gyro_address, r.integer_or(s, "gyro_address", 0x68, 0x08, 0x77));
+  STRATA_TRY(spi_speed_hz, r.integer_or(s, "spi_speed_hz", 10'000'000, 100'000, 10'000'000));
+  STRATA_TRY(drdy_chip, r.string_or(s, "drdy_chip", ""));
+  STRATA_TRY(drdy_line, r.integer_or(s, "drdy_line", 0, 0, 1023));
+  STRATA_TRY(period_ms, r.integer_or(s, "period_ms", 1, 1, 4));
+  const core::Duration period = core::Duration::milliseconds(period_ms);
+  const auto accel_addr = static_cast<std::uint8_t>(accel_address);
+  const auto gyro_addr = static_cast<std::uint8_t>(gyro_address);
+
+  Hardware hw;
+  if (context.backend == Backend::sim) {
+    sim::Bmi055EmulatorConfig emulator_config;
+    emulator_config.seed = context.seed;
+    emulator_config.power_on = context.clock->now();
+    hw.emulator = std::make_unique<sim::Bmi055Emulator>(emulator_config);
+    const core::Clock& clock = *context.clock;
+    const std::string accel_name = accel_path.empty() ? "sim:" + config.name + ".accel" : accel_path;
+    const std::string gyro_name = gyro_path.empty() ? "sim:" + config.name + ".gyro" : gyro_path;
+    if (spi) {
+      hw.accel = std::make_unique<hal::soft::SoftSpiDevice>(accel_name, clock, hw.emulator->accel_bus());
+      hw.gyro = std::make_unique<hal::soft::SoftSpiDevice>(gyro_name, clock, hw.emulator->gyro_bus());
+    } else {
+      hw.accel = std::make_unique<hal::soft::SoftI2cDevice>(accel_name, accel_addr, clock, hw.emulator->accel_bus());
+      hw.gyro = std::make_unique<hal::soft::SoftI2cDevice>(gyro_name, gyro_addr, clock, hw.emulator->gyro_bus());
+    }
+    hw.drdy = std::make_unique<hal::soft::SoftGpioLine>(
+        drdy_chip.empty() ? "sim:" + config.name + ".int1" : drdy_chip, clock, hw.emulator->accel_int1(),
+        hal::GpioEdgeKind::rising);
+    return std::unique_ptr<DeviceRuntime>(
+        std::make_unique<Bmi055Device>(config.name, std::move(hw), *context.clock, period));
+  }
+
+  if (accel_path.empty())
+    return r.error(s, "accel_path", spi ? "missing (the spidev node of the accelerometer, e.g. /dev/spidev0.0)"
+                                        : "missing (the i2c-dev node, e.g. /dev/i2c-1)");
+  if (spi && gyro_path.empty())
+    return r.error(s, "gyro_path", "missing (the spidev node of the gyroscope, e.g. /dev/spidev0.1)");
+  if (spi) {
+    // SPI mode 3, as PX4 and ArduPilot run the part.
+    auto a = hal::linux_backend::open_spi(hal::SpiConfig{accel_path, static_cast<std::uint32_t>(spi_speed_hz), 3});
+    if (!a.ok()) return named(config, a.error());
+    auto g = hal::linux_backend::open_spi(hal::SpiConfig{gyro_path, static_cast<std::uint32_t>(spi_speed_hz), 3});
+    if (!g.ok()) return named(config, g.error());
+    hw.accel = std::move(a).value();
+    hw.gyro = std::move(g).value();
+  } else {
+    const std::string& gyro_bus = gyro_path.empty() ? accel_path : gyro_path;
+    auto a = hal::linux_backend::open_i2c(hal::I2cConfig{accel_path, accel_addr});
+    if (!a.ok()) return named(config, a.error());
+    auto g = hal::linux_backend::open_i2c(hal::I2cConfig{gyro_bus, gyro_addr});
+    if (!g.ok()) return named(config, g.error());
+    hw.accel = std::move(a).value();
+    hw.gyro = std::move(g).value();
+  }
+  if (!drdy_chip.empty()) {
+    hal::GpioConfig gpio;
+    gpio.chip_path = drdy_chip;
+    gpio.line_offset = static_cast<unsigned>(drdy_line);
+    gpio.edges = hal::GpioEdgeKind::rising;  // INT1 is configured push-pull, active high
+    gpio.consumer = "strata-" + config.name;
+    auto line = hal::linux_backend::open_gpio_line(gpio);
+    if (!line.ok()) return named(config, line.error());
+    hw.drdy = std::move(line).value();
+  }
+  return std::unique_ptr<DeviceRuntime>(
+      std::make_unique<Bmi055Device>(config.name, std::move(hw), *context.clock, period));
+}
+
+}  // namespace strata::apps

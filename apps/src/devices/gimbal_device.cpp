@@ -1,0 +1,192 @@
+#include "gimbal_device.hpp"
+
+#include <atomic>
+
+#include "strata/core/buffer_pool.hpp"
+#include "strata/drivers/gimbal/camera_frames.hpp"
+#include "strata/drivers/gimbal/gimbal_driver.hpp"
+#include "strata/hal/linux/can.hpp"
+#include "strata/hal/linux/video.hpp"
+#include "strata/hal/soft/soft_can_bus.hpp"
+#include "strata/hal/soft/soft_video_source.hpp"
+#include "strata/sim/dronecan_gimbal_emulator.hpp"
+#include "strata/sim/test_pattern_camera.hpp"
+
+namespace strata::apps {
+
+namespace {
+namespace gb = drivers::gimbal;
+
+constexpr int kGimbalPriority = 18;
+constexpr int kCameraPriority = 16;
+constexpr int kConsumerPriority = 10;
+constexpr core::Duration kGimbalPeriod = core::Duration::milliseconds(5);
+constexpr core::Duration kGimbalCost = core::Duration::microseconds(25);
+constexpr core::Duration kCameraPeriod = core::Duration::milliseconds(20);
+constexpr core::Duration kCameraCost = core::Duration::microseconds(200);  // a frame copy in the V4L2 backend
+constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(50);
+constexpr core::Duration kConsumerCost = core::Duration::microseconds(10);
+constexpr std::size_t kFrameBuffers = 6;  // pending + queue + one being consumed, at 2 fps
+constexpr core::Duration kSimCameraLatency = core::Duration::milliseconds(40);
+
+// Takes paired frames until the mapper takes over that role, releasing each buffer to the pool.
+class FrameConsumer final : public core::Task {
+ public:
+  FrameConsumer(std::string name, gb::GimbalCameraFrames::Queue& queue, core::BufferPool& pool)
+      : name_(std::move(name)), queue_(queue), pool_(pool) {}
+  std::string_view name() const override { return name_; }
+  void step(core::Timestamp) override {
+    gb::GimbalCameraFrame f;
+    while (queue_.try_pop(f)) {
+      (void)pool_.release(f.frame.buffer);
+      frames_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+
+ private:
+  std::string name_;
+  gb::GimbalCameraFrames::Queue& queue_;
+  core::BufferPool& pool_;
+  std::atomic<std::uint64_t> frames_{0};
+};
+
+struct SimParts {
+  std::unique_ptr<sim::DroneCanGimbalEmulator> gimbal;
+  std::unique_ptr<sim::TestPatternCamera> camera;
+};
+
+class GimbalDevice final : public DeviceRuntime {
+ public:
+  GimbalDevice(std::string name, SimParts sim_parts, std::unique_ptr<hal::CanBus> bus,
+               std::unique_ptr<hal::VideoSource> camera, std::unique_ptr<core::BufferPool> pool,
+               const core::Clock& clock, const gb::GimbalDriverConfig& config)
+      : name_(std::move(name)),
+        sim_(std::move(sim_parts)),
+        bus_(std::move(bus)),
+        camera_(std::move(camera)),
+        pool_(std::move(pool)),
+        driver_(std::make_unique<gb::GimbalDriver>(name_ + ".gimbal", *bus_, clock, config)),
+        frames_(std::make_unique<gb::GimbalCameraFrames>(name_ + ".camera", *camera_, *pool_, *driver_)),
+        consumer_(std::make_unique<FrameConsumer>(name_ + ".consumer", frames_->frames(), *pool_)) {}
+
+  std::string_view name() const override { return name_; }
+  std::string_view kind() const override { return "gimbal"; }
+
+  core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
+    STRATA_CHECK(driver_->start());
+    // attitude_at() is not thread-safe: on threads the camera pairing must share the gimbal's CPU and
+    // never preempt it mid-update, so both run in one task here.
+    STRATA_CHECK(add(executive, combined_.get(), kGimbalPeriod, kGimbalPriority, kGimbalCost));
+    STRATA_CHECK(add(executive, consumer_.get(), kConsumerPeriod, kConsumerPriority, kConsumerCost));
+    return core::Ok{};
+  }
+
+  DeviceHealth health() const override {
+    const gb::GimbalStats g = driver_->stats();
+    const gb::CameraFrameStats c = frames_->stats();
+    DeviceHealth h;
+    h.samples = c.paired;
+    h.drops = c.without_attitude + c.queue_drops + camera_->dropped_frames();
+    h.errors = g.errors() + c.grab_errors;
+    h.connected = g.link == gb::GimbalLink::online;
+    return h;
+  }
+
+  void shutdown() override {}
+
+ private:
+  // The gimbal driver every period and the camera pairing every kCameraPeriod, in one task.
+  class GimbalAndCamera final : public core::Task {
+   public:
+    GimbalAndCamera(std::string name, core::Task& gimbal, core::Task& camera)
+        : name_(std::move(name)), gimbal_(gimbal), camera_(camera) {}
+    std::string_view name() const override { return name_; }
+    void step(core::Timestamp now) override {
+      gimbal_.step(now);
+      if (now - last_camera_ >= kCameraPeriod) {
+        camera_.step(now);
+        last_camera_ = now;
+      }
+    }
+
+   private:
+    std::string name_;
+    core::Task& gimbal_;
+    core::Task& camera_;
+    core::Timestamp last_camera_{};
+  };
+
+  static core::InitStatus add(rtos_sim::Executive& executive, core::Task* task, core::Duration period, int priority,
+                              core::Duration cost) {
+    rtos_sim::TaskSpec spec;
+    spec.task = task;
+    spec.period = period;
+    spec.priority = priority;
+    spec.cost = cost;
+    STRATA_CHECK(executive.add_task(spec));
+    return core::Ok{};
+  }
+
+  std::string name_;
+  SimParts sim_;
+  std::unique_ptr<hal::CanBus> bus_;
+  std::unique_ptr<hal::VideoSource> camera_;
+  std::unique_ptr<core::BufferPool> pool_;
+  std::unique_ptr<gb::GimbalDriver> driver_;
+  std::unique_ptr<gb::GimbalCameraFrames> frames_;
+  std::unique_ptr<FrameConsumer> consumer_;
+  // Declared last: it refers to driver_ and frames_, which are initialised before it.
+  std::unique_ptr<GimbalAndCamera> combined_ =
+      std::make_unique<GimbalAndCamera>(name_ + ".gimbal", *driver_, *frames_);
+};
+
+}  // namespace
+
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const DeviceConfig& config,
+                                                                    const DeviceContext& context) {
+  const ConfigReader r(context.source, "devices." + config.name);
+  const YAML::Node& s = config.settings;
+  STRATA_CHECK(r.only_keys(s, {"can", "video", "width", "height", "fps", "gimbal_node", "local_node", "pitch_deg"}));
+  STRATA_TRY(width, r.integer_or(s, "width", 1920, 16, 8192));
+  STRATA_TRY(height, r.integer_or(s, "height", 1080, 16, 8192));
+  STRATA_TRY(fps, r.integer_or(s, "fps", 2, 1, 120));
+  STRATA_TRY(gimbal_node, r.integer_or(s, "gimbal_node", 42, 1, 127));
+  STRATA_TRY(local_node, r.integer_or(s, "local_node", 10, 1, 127));
+  STRATA_TRY(pitch_deg, r.number_or(s, "pitch_deg", -90.0, -120.0, 45.0));
+  STRATA_TRY(can_name, r.string_or(s, "can", "can0"));
+  STRATA_TRY(video_path, r.string_or(s, "video", "/dev/video0"));
+  gb::GimbalDriverConfig driver_config;
+  driver_config.gimbal_node_id = static_cast<std::uint8_t>(gimbal_node);
+  driver_config.local_node_id = static_cast<std::uint8_t>(local_node);
+  driver_config.target_pitch_deg = pitch_deg;
+  const hal::VideoFormat format{static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
+                                hal::fourcc('R', 'G', 'B', '3'), static_cast<std::uint32_t>(fps)};
+
+  auto pool = std::make_unique<core::BufferPool>();
+  STRATA_CHECK(pool->init(kFrameBuffers, format.frame_bytes(), ("gimbal camera " + config.name).c_str()));
+
+  if (context.backend == Backend::sim) {
+    SimParts parts;
+    sim::GimbalEmulatorConfig gimbal_config;
+    gimbal_config.node_id = driver_config.gimbal_node_id;
+    gimbal_config.seed = context.seed;
+    parts.gimbal = std::make_unique<sim::DroneCanGimbalEmulator>(gimbal_config);
+    parts.camera = std::make_unique<sim::TestPatternCamera>(format);
+    auto bus = std::make_unique<hal::soft::SoftCanBus>("sim:" + can_name, *context.clock);
+    STRATA_CHECK(bus->attach(*parts.gimbal));
+    auto camera = std::make_unique<hal::soft::SoftVideoSource>("sim:" + video_path, *context.clock, *parts.camera,
+                                                               kSimCameraLatency);
+    return std::unique_ptr<DeviceRuntime>(std::make_unique<GimbalDevice>(
+        config.name, std::move(parts), std::move(bus), std::move(camera), std::move(pool), *context.clock,
+        driver_config));
+  }
+  auto bus = hal::linux_backend::open_can(hal::CanConfig{can_name});
+  if (!bus.ok()) return core::InitError{bus.error().code, "gimbal " + config.name + ": " + bus.error().message};
+  auto camera = hal::linux_backend::open_video(hal::VideoConfig{video_path, format});
+  if (!camera.ok()) return core::InitError{camera.error().code, "gimbal " + config.name + ": " + camera.error().message};
+  return std::unique_ptr<DeviceRuntime>(std::make_unique<GimbalDevice>(
+      config.name, SimParts{}, std::move(bus).value(), std::move(camera).value(), std::move(pool), *context.clock,
+      driver_config));
+}
+
+}  // namespace strata::apps

@@ -1,0 +1,1 @@
+list(APPEND STRATA_SIM_CAMERA_SOURCES src/camera/test_pattern_camera.cpp)
