@@ -23,6 +23,7 @@ strata_add_module(apps
     src/config.cpp
     src/daemon.cpp
     src/device_registry.cpp
+    src/devices/bmi055_device.cpp
     src/devices/gimbal_device.cpp
     src/devices/gnss_device.cpp
     src/devices/rplidar_device.cpp

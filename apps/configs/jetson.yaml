@@ -29,3 +29,12 @@ devices:
     width: 1920
     height: 1080
     fps: 2
+  - name: imu0
+    kind: bmi055         # standalone BMI055 on SPI0 (CS0 accel, CS1 gyro), INT1 on a GPIO
+    bus: spi
+    accel_path: /dev/spidev0.0
+    gyro_path: /dev/spidev0.1
+    spi_speed_hz: 10000000
+    drdy_chip: /dev/gpiochip0
+    drdy_line: 12
+    period_ms: 1

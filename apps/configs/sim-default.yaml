@@ -25,3 +25,7 @@ devices:
     width: 1920
     height: 1080
     fps: 2
+  - name: imu0
+    kind: bmi055         # Bosch BMI055 on SPI with its INT1 data-ready line; on sim a register-level emulator
+    bus: spi
+    period_ms: 1

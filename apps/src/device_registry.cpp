@@ -1,6 +1,7 @@
 #include "strata/apps/device_runtime.hpp"
 
 #include "devices/gimbal_device.hpp"
+#include "strata/apps/devices/bmi055_device.hpp"
 #include "devices/gnss_device.hpp"
 #include "devices/rplidar_device.hpp"
 
@@ -8,6 +9,7 @@ namespace strata::apps {
 
 const std::vector<DeviceKind>& device_kinds() {
   static const std::vector<DeviceKind> kinds = {
+      {"bmi055", "Bosch BMI055 IMU (accelerometer + gyroscope) on SPI or I2C", &make_bmi055_device},
       {"gimbal", "nadir gimbal camera: DroneCAN gimbal on SocketCAN + V4L2 camera", &make_gimbal_device},
       {"gnss", "u-blox GNSS receiver (UBX NAV-PVT) on a serial port", &make_gnss_device},
       {"rplidar", "Slamtec RPLIDAR A2 (A2M8/A2M12) on a serial port", &make_rplidar_device},

@@ -13,3 +13,4 @@ add_test(NAME strata_config_check_jetson
          COMMAND strata config check ${PROJECT_SOURCE_DIR}/apps/configs/jetson.yaml)
 set_tests_properties(stratad_rejects_bad_config strata_config_check_sim_default strata_config_check_jetson
                      PROPERTIES LABELS portable)
+include(bmi055_tests.cmake)

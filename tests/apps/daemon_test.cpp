@@ -98,6 +98,7 @@ TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
   EXPECT_NE(last.find("{\"name\":\"lidar0\",\"rate_hz\":2000.000"), std::string::npos) << last;
   EXPECT_NE(last.find("{\"name\":\"gnss0\",\"rate_hz\":5.000"), std::string::npos) << last;
   EXPECT_NE(last.find("{\"name\":\"cam0\",\"rate_hz\":2.000"), std::string::npos) << last;
+  EXPECT_NE(last.find("{\"name\":\"imu0\",\"rate_hz\":4000.000"), std::string::npos) << last;  // 2 kHz per die
   const std::string json = read_file(config.output_dir / "summary.json");
   auto device_line = [&json](const std::string& name) {
     const std::size_t at = json.find("{\"name\": \"" + name + "\"");
@@ -109,6 +110,8 @@ TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
             std::string::npos) << device_line("gnss0");
   EXPECT_NE(device_line("cam0").find("\"samples\": 119, \"drops\": 1, \"errors\": 0, \"connected\": true"),
             std::string::npos) << device_line("cam0");
+  EXPECT_NE(device_line("imu0").find("\"drops\": 0, \"errors\": 0, \"connected\": true"), std::string::npos)
+      << device_line("imu0");
 }
 
 TEST(Daemon, SameSeedSameHealthLogWithRplidar) {
