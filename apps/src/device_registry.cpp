@@ -17,6 +17,17 @@ const std::vector<DeviceKind>& device_kinds() {
   return kinds;
 }
 
+core::InitStatus add_periodic_task(rtos_sim::Executive& executive, core::Task& task, core::Duration period,
+                                   int priority, core::Duration modelled_cost) {
+  rtos_sim::TaskSpec spec;
+  spec.task = &task;
+  spec.period = period;
+  spec.priority = priority;
+  spec.cost = modelled_cost;
+  STRATA_CHECK(executive.add_task(spec));
+  return core::Ok{};
+}
+
 core::InitResult<std::unique_ptr<DeviceRuntime>> make_device(const DeviceConfig& config, const DeviceContext& context) {
   std::string known;
   for (const DeviceKind& k : device_kinds()) {

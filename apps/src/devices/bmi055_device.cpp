@@ -63,18 +63,8 @@ class Bmi055Device final : public DeviceRuntime {
   std::string_view kind() const override { return "bmi055"; }
 
   core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
-    rtos_sim::TaskSpec driver;
-    driver.task = driver_.get();
-    driver.period = period_;
-    driver.priority = kDriverPriority;
-    driver.cost = kDriverCost;
-    STRATA_CHECK(executive.add_task(driver));
-    rtos_sim::TaskSpec consumer;
-    consumer.task = consumer_.get();
-    consumer.period = kConsumerPeriod;
-    consumer.priority = kConsumerPriority;
-    consumer.cost = kConsumerCost;
-    STRATA_CHECK(executive.add_task(consumer));
+    STRATA_CHECK(add_periodic_task(executive, *driver_, period_, kDriverPriority, kDriverCost));
+    STRATA_CHECK(add_periodic_task(executive, *consumer_, kConsumerPeriod, kConsumerPriority, kConsumerCost));
     return core::Ok{};
   }
 

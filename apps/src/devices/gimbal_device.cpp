@@ -76,8 +76,8 @@ class GimbalDevice final : public DeviceRuntime {
     STRATA_CHECK(driver_->start());
     // attitude_at() is not thread-safe: on threads the camera pairing must share the gimbal's CPU and
     // never preempt it mid-update, so both run in one task here.
-    STRATA_CHECK(add(executive, combined_.get(), kGimbalPeriod, kGimbalPriority, kGimbalCost));
-    STRATA_CHECK(add(executive, consumer_.get(), kConsumerPeriod, kConsumerPriority, kConsumerCost));
+    STRATA_CHECK(add_periodic_task(executive, *combined_, kGimbalPeriod, kGimbalPriority, kGimbalCost));
+    STRATA_CHECK(add_periodic_task(executive, *consumer_, kConsumerPeriod, kConsumerPriority, kConsumerCost));
     return core::Ok{};
   }
 
@@ -115,17 +115,6 @@ class GimbalDevice final : public DeviceRuntime {
     core::Task& camera_;
     core::Timestamp last_camera_{};
   };
-
-  static core::InitStatus add(rtos_sim::Executive& executive, core::Task* task, core::Duration period, int priority,
-                              core::Duration cost) {
-    rtos_sim::TaskSpec spec;
-    spec.task = task;
-    spec.period = period;
-    spec.priority = priority;
-    spec.cost = cost;
-    STRATA_CHECK(executive.add_task(spec));
-    return core::Ok{};
-  }
 
   std::string name_;
   SimParts sim_;

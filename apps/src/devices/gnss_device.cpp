@@ -18,21 +18,7 @@ constexpr core::Duration kDriverCost = core::Duration::microseconds(30);
 constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(100);
 constexpr core::Duration kConsumerCost = core::Duration::microseconds(10);
 
-// Drains the fix queue until the estimator takes over that role; counts what it saw.
-class FixConsumer final : public core::Task {
- public:
-  FixConsumer(std::string name, gnss::GnssDriver::Queue& queue) : name_(std::move(name)), queue_(queue) {}
-  std::string_view name() const override { return name_; }
-  void step(core::Timestamp) override {
-    while (queue_.try_pop(latest_)) fixes_.fetch_add(1, std::memory_order_relaxed);
-  }
-
- private:
-  std::string name_;
-  gnss::GnssDriver::Queue& queue_;
-  gnss::GnssFix latest_;
-  std::atomic<std::uint64_t> fixes_{0};
-};
+using FixConsumer = QueueDrainTask<gnss::GnssDriver::Queue, gnss::GnssFix>;
 
 class GnssDevice final : public DeviceRuntime {
  public:
@@ -49,18 +35,8 @@ class GnssDevice final : public DeviceRuntime {
   std::string_view kind() const override { return "gnss"; }
 
   core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
-    rtos_sim::TaskSpec driver;
-    driver.task = driver_.get();
-    driver.period = period_;
-    driver.priority = kDriverPriority;
-    driver.cost = kDriverCost;
-    STRATA_CHECK(executive.add_task(driver));
-    rtos_sim::TaskSpec consumer;
-    consumer.task = consumer_.get();
-    consumer.period = kConsumerPeriod;
-    consumer.priority = kConsumerPriority;
-    consumer.cost = kConsumerCost;
-    STRATA_CHECK(executive.add_task(consumer));
+    STRATA_CHECK(add_periodic_task(executive, *driver_, period_, kDriverPriority, kDriverCost));
+    STRATA_CHECK(add_periodic_task(executive, *consumer_, kConsumerPeriod, kConsumerPriority, kConsumerCost));
     return core::Ok{};
   }
 

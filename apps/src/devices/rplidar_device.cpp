@@ -18,23 +18,7 @@ constexpr core::Duration kDriverCost = core::Duration::microseconds(60);
 constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(50);
 constexpr core::Duration kConsumerCost = core::Duration::microseconds(20);
 
-// Drains the revolution queue until the estimator takes over that role; counts what it saw.
-class RevolutionConsumer final : public core::Task {
- public:
-  RevolutionConsumer(std::string name, rp::RplidarDriver::RevolutionQueue& queue)
-      : name_(std::move(name)), queue_(queue) {}
-  std::string_view name() const override { return name_; }
-  void step(core::Timestamp /*now*/) override {
-    while (queue_.try_pop(latest_)) revolutions_.fetch_add(1, std::memory_order_relaxed);
-  }
-  std::uint64_t revolutions() const { return revolutions_.load(std::memory_order_relaxed); }
-
- private:
-  std::string name_;
-  rp::RplidarDriver::RevolutionQueue& queue_;
-  rp::Revolution latest_;
-  std::atomic<std::uint64_t> revolutions_{0};
-};
+using RevolutionConsumer = QueueDrainTask<rp::RplidarDriver::RevolutionQueue, rp::Revolution>;
 
 class RplidarDevice final : public DeviceRuntime {
  public:
@@ -52,18 +36,8 @@ class RplidarDevice final : public DeviceRuntime {
   std::string_view kind() const override { return "rplidar"; }
 
   core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
-    rtos_sim::TaskSpec driver;
-    driver.task = driver_.get();
-    driver.period = period_;
-    driver.priority = kDriverPriority;
-    driver.cost = kDriverCost;
-    STRATA_CHECK(executive.add_task(driver));
-    rtos_sim::TaskSpec consumer;
-    consumer.task = consumer_.get();
-    consumer.period = kConsumerPeriod;
-    consumer.priority = kConsumerPriority;
-    consumer.cost = kConsumerCost;
-    STRATA_CHECK(executive.add_task(consumer));
+    STRATA_CHECK(add_periodic_task(executive, *driver_, period_, kDriverPriority, kDriverCost));
+    STRATA_CHECK(add_periodic_task(executive, *consumer_, kConsumerPeriod, kConsumerPriority, kConsumerCost));
     return core::Ok{};
   }
 

@@ -1,6 +1,7 @@
 #pragma once
 // What the daemon knows of one configured device: the tasks it needs, its health counters, and how to
 // stop it. Each device kind (rplidar, bmi055, ...) provides a factory in device_registry.cpp.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -48,6 +49,29 @@ struct DeviceKind {
   std::string_view kind;
   std::string_view summary;
   DeviceFactory make;
+};
+
+// The common case of register_tasks(): one periodic task with its modelled cost (rtos_sim).
+core::InitStatus add_periodic_task(rtos_sim::Executive& executive, core::Task& task, core::Duration period,
+                                   int priority, core::Duration modelled_cost);
+
+// Drains a driver's queue and counts what it took: the consumer a device runs until the estimator or
+// mapper takes that role, so that queues never fill and drops mean what they say.
+template <typename Queue, typename Item>
+class QueueDrainTask final : public core::Task {
+ public:
+  QueueDrainTask(std::string name, Queue& queue) : name_(std::move(name)), queue_(queue) {}
+  std::string_view name() const override { return name_; }
+  void step(core::Timestamp) override {
+    while (queue_.try_pop(latest_)) taken_.store(taken_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
+  std::uint64_t taken() const { return taken_.load(std::memory_order_relaxed); }
+
+ private:
+  std::string name_;
+  Queue& queue_;
+  Item latest_{};
+  std::atomic<std::uint64_t> taken_{0};
 };
 
 // Every kind this build can run.
