@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "strata/core/clock.hpp"
 #include "strata/drivers/gnss/gnss_driver.hpp"
+#include "strata/drivers/rplidar/driver.hpp"
 #include "strata/hal/linux/serial.hpp"
 
 namespace strata::cli {
@@ -21,12 +22,20 @@ extern "C" void on_probe_signal(int) { g_stop.store(true, std::memory_order_rela
 
 int usage(FILE* out) {
   std::fputs(
-      "usage: strata probe gnss --port PATH [--baud N] [--count N]\n"
+      "usage: strata probe rplidar --port PATH [--baud N] [--revolutions N] [--mode standard|express]\n"
+      "       strata probe gnss --port PATH [--baud N] [--count N]\n"
+      "rplidar: talks to an RPLIDAR A2 (or anything that speaks its protocol): prints its info and health,\n"
+      "then one line per sample (angle_deg distance_mm quality) for N revolutions (default 1).\n"
       "Talks to a u-blox receiver (or anything that speaks UBX): prints one line per NAV-PVT solution\n"
       "(time of week, fix, satellites, latitude, longitude, height, accuracies) for N solutions\n"
       "(default 10), then the error counters.\n",
       out);
   return out == stdout ? 0 : 2;
+}
+
+void pause_10ms() {
+  const timespec pause{0, 10'000'000};
+  nanosleep(&pause, nullptr);
 }
 
 const char* fix_name(drivers::gnss::FixType t) {
@@ -68,8 +77,7 @@ int probe_gnss(const std::string& port_path, long baud, long count) {
                    port_path.c_str());
       break;
     }
-    const timespec pause{0, 10'000'000};
-    nanosleep(&pause, nullptr);
+    pause_10ms();
   }
   const auto s = driver.stats();
   std::printf("# solutions %llu, checksum errors %llu, discarded bytes %llu, parse errors %llu, read errors %llu\n",
@@ -79,13 +87,64 @@ int probe_gnss(const std::string& port_path, long baud, long count) {
   return printed == count ? 0 : 1;
 }
 
+int probe_rplidar(const std::string& port_path, long baud, long revolutions, bool express) {
+  namespace rp = drivers::rplidar;
+  auto port = hal::linux_backend::open_serial(hal::SerialConfig{port_path, static_cast<std::uint32_t>(baud)});
+  if (!port.ok()) {
+    std::fprintf(stderr, "strata: %s\n", port.error().message.c_str());
+    return 1;
+  }
+  const core::MonotonicClock clock;
+  rp::DriverConfig config;
+  config.mode = express ? rp::ScanMode::express : rp::ScanMode::standard;
+  config.baud = static_cast<std::uint32_t>(baud);
+  rp::RplidarDriver driver(*port.value(), clock, config);
+  const core::Timestamp start = clock.now();
+  bool printed_info = false;
+  long done = 0;
+  rp::Revolution rev;
+  while (done < revolutions && !g_stop.load()) {
+    driver.step(clock.now());
+    const rp::DriverCounters c = driver.counters();
+    if (!printed_info && c.state == rp::DriverState::scanning) {
+      const rp::DeviceInfo& info = driver.device_info();
+      std::printf("# model 0x%02X (A%u M%u) firmware %u.%02u hardware %u serial ", info.model, info.model_major(),
+                  info.model_sub(), info.firmware_version >> 8, info.firmware_version & 0xFF, info.hardware_version);
+      for (const std::uint8_t b : info.serial) std::printf("%02X", b);
+      const rp::Health& h = driver.health();
+      std::printf("\n# health %s (error code %u)\n# angle_deg distance_mm quality\n",
+                  h.status == rp::HealthStatus::ok ? "ok" : h.status == rp::HealthStatus::warning ? "warning" : "error",
+                  h.error_code);
+      printed_info = true;
+    }
+    while (done < revolutions && driver.revolutions().try_pop(rev)) {
+      for (const rp::ScanPoint& p : rev.view()) std::printf("%.3f %.1f %u\n", static_cast<double>(p.angle_deg), static_cast<double>(p.distance_mm), p.quality);
+      ++done;
+    }
+    if (!printed_info && (clock.now() - start).to_seconds() > 10.0) {
+      std::fprintf(stderr, "strata: rplidar %s: no scan after 10 s (%llu timeouts; wrong baud?)\n", port_path.c_str(),
+                   static_cast<unsigned long long>(c.timeouts));
+      break;
+    }
+    pause_10ms();
+  }
+  driver.shutdown();
+  const rp::DriverCounters c = driver.counters();
+  std::printf("# samples %llu, revolutions %llu, protocol errors %llu, timeouts %llu, restarts %llu\n",
+              static_cast<unsigned long long>(c.samples), static_cast<unsigned long long>(c.revolutions),
+              static_cast<unsigned long long>(c.protocol_errors), static_cast<unsigned long long>(c.timeouts),
+              static_cast<unsigned long long>(c.restarts));
+  return done == revolutions ? 0 : 1;
+}
+
 }  // namespace
 
 int cmd_probe(int argc, char** argv) {
   if (argc < 1 || std::strcmp(argv[0], "--help") == 0) return usage(argc < 1 ? stderr : stdout);
   const std::string device = argv[0];
   std::string port;
-  long baud = 115200, count = 10;
+  long baud = 115200, count = 10, revolutions = 1;
+  bool express = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (i + 1 >= argc) return usage(stderr);
@@ -93,6 +152,8 @@ int cmd_probe(int argc, char** argv) {
     if (arg == "--port") port = value;
     else if (arg == "--baud") baud = std::strtol(value, nullptr, 10);
     else if (arg == "--count") count = std::strtol(value, nullptr, 10);
+    else if (arg == "--revolutions") revolutions = std::strtol(value, nullptr, 10);
+    else if (arg == "--mode") express = std::string(value) == "express";
     else return usage(stderr);
   }
   if (port.empty() || baud <= 0 || count <= 0) return usage(stderr);
@@ -100,7 +161,8 @@ int cmd_probe(int argc, char** argv) {
   action.sa_handler = on_probe_signal;
   sigaction(SIGINT, &action, nullptr);
   if (device == "gnss") return probe_gnss(port, baud, count);
-  std::fprintf(stderr, "strata: probe knows gnss, not '%s'\n", device.c_str());
+  if (device == "rplidar") return probe_rplidar(port, baud, revolutions, express);
+  std::fprintf(stderr, "strata: probe knows rplidar and gnss, not '%s'\n", device.c_str());
   return 2;
 }
 

@@ -7,7 +7,7 @@ const std::vector<Command>& commands() {
       {"version", "print the version and the build's configuration", cmd_version},
       {"config", "check a stratad configuration file (config check FILE)", cmd_config},
       {"devsim", "serve an emulated device on a pseudo-terminal (devsim rplidar|gnss --pty PATH)", cmd_devsim},
-      {"probe", "talk to a real device and print what it sends (probe gnss --port PATH)", cmd_probe},
+      {"probe", "talk to a real device and print what it sends (probe rplidar|gnss --port PATH)", cmd_probe},
       {"run", "run the daemon's job in this process with a progress bar (run CONFIG)", cmd_run},
   };
   return list;
