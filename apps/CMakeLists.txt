@@ -24,6 +24,7 @@ strata_add_module(apps
     src/daemon.cpp
     src/device_registry.cpp
     src/devices/bmi055_device.cpp
+    src/devices/d435i_device.cpp
     src/devices/gimbal_device.cpp
     src/devices/gnss_device.cpp
     src/devices/rplidar_device.cpp

@@ -2,9 +2,10 @@
 # Each emulator's sources are listed in src/<device>/sources.cmake.
 include(src/bmi055/sources.cmake)
 include(src/camera/sources.cmake)
+include(src/d435i/sources.cmake)
 include(src/gimbal/sources.cmake)
 include(src/gnss/sources.cmake)
 include(src/rplidar/sources.cmake)
 strata_add_module(sim
-  SOURCES ${STRATA_SIM_BMI055_SOURCES} ${STRATA_SIM_CAMERA_SOURCES} ${STRATA_SIM_GIMBAL_SOURCES} ${STRATA_SIM_GNSS_SOURCES} ${STRATA_SIM_RPLIDAR_SOURCES}
+  SOURCES ${STRATA_SIM_BMI055_SOURCES} ${STRATA_SIM_CAMERA_SOURCES} ${STRATA_SIM_D435I_SOURCES} ${STRATA_SIM_GIMBAL_SOURCES} ${STRATA_SIM_GNSS_SOURCES} ${STRATA_SIM_RPLIDAR_SOURCES}
   DEPS strata::hal strata::core)

@@ -38,3 +38,10 @@ devices:
     drdy_chip: /dev/gpiochip0
     drdy_line: 12
     period_ms: 1
+  - name: depth0
+    kind: d435i          # RealSense D435i on USB 3 (8086:0b3a); the kernel's uvcvideo is detached from mi 0
+    width: 848
+    height: 480
+    fps: 30
+    accel_rate_hz: 250
+    gyro_rate_hz: 400

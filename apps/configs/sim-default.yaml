@@ -29,3 +29,8 @@ devices:
     kind: bmi055         # Bosch BMI055 on SPI with its INT1 data-ready line; on sim a register-level emulator
     bus: spi
     period_ms: 1
+  - name: depth0
+    kind: d435i          # RealSense D435i: IMU over HID + Z16 depth over UVC; on sim one emulator for both
+    width: 848
+    height: 480
+    fps: 30

@@ -1,5 +1,6 @@
 #include "strata/apps/device_runtime.hpp"
 
+#include "devices/d435i_device.hpp"
 #include "devices/gimbal_device.hpp"
 #include "strata/apps/devices/bmi055_device.hpp"
 #include "devices/gnss_device.hpp"
@@ -10,6 +11,7 @@ namespace strata::apps {
 const std::vector<DeviceKind>& device_kinds() {
   static const std::vector<DeviceKind> kinds = {
       {"bmi055", "Bosch BMI055 IMU (accelerometer + gyroscope) on SPI or I2C", &make_bmi055_device},
+      {"d435i", "Intel RealSense D435i: IMU over HID, Z16 depth over UVC (no librealsense)", &make_d435i_device},
       {"gimbal", "nadir gimbal camera: DroneCAN gimbal on SocketCAN + V4L2 camera", &make_gimbal_device},
       {"gnss", "u-blox GNSS receiver (UBX NAV-PVT) on a serial port", &make_gnss_device},
       {"rplidar", "Slamtec RPLIDAR A2 (A2M8/A2M12) on a serial port", &make_rplidar_device},

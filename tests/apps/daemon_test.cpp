@@ -83,7 +83,7 @@ TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
   DaemonConfig config = loaded.value();
   config.output_dir = fresh_dir("daemon_sim_default");
   config.health.print = false;
-  ASSERT_GE(config.devices.size(), 3u);
+  ASSERT_EQ(config.devices.size(), 5u);
   auto daemon = Daemon::create(config);
   ASSERT_TRUE(daemon.ok()) << daemon.error().message;
   std::atomic<bool> stop{false};
@@ -99,6 +99,8 @@ TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
   EXPECT_NE(last.find("{\"name\":\"gnss0\",\"rate_hz\":5.000"), std::string::npos) << last;
   EXPECT_NE(last.find("{\"name\":\"cam0\",\"rate_hz\":2.000"), std::string::npos) << last;
   EXPECT_NE(last.find("{\"name\":\"imu0\",\"rate_hz\":4000.000"), std::string::npos) << last;  // 2 kHz per die
+  // D435i: 250 Hz accel + 400 Hz gyro + 30 depth frames.
+  EXPECT_NE(last.find("{\"name\":\"depth0\",\"rate_hz\":680.000"), std::string::npos) << last;
   const std::string json = read_file(config.output_dir / "summary.json");
   auto device_line = [&json](const std::string& name) {
     const std::size_t at = json.find("{\"name\": \"" + name + "\"");
@@ -110,6 +112,8 @@ TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
             std::string::npos) << device_line("gnss0");
   EXPECT_NE(device_line("cam0").find("\"samples\": 119, \"drops\": 1, \"errors\": 0, \"connected\": true"),
             std::string::npos) << device_line("cam0");
+  EXPECT_NE(device_line("depth0").find("\"drops\": 0, \"errors\": 0, \"connected\": true"), std::string::npos)
+      << device_line("depth0");
   EXPECT_NE(device_line("imu0").find("\"drops\": 0, \"errors\": 0, \"connected\": true"), std::string::npos)
       << device_line("imu0");
 }

@@ -1,4 +1,5 @@
 include(bmi055_tests.cmake)
+include(d435i_tests.cmake)
 include(gimbal_tests.cmake)
 include(gnss_tests.cmake)
 include(rplidar_tests.cmake)

@@ -1,0 +1,165 @@
+#include "d435i_device.hpp"
+
+#include <atomic>
+
+#include "strata/core/buffer_pool.hpp"
+#include "strata/drivers/d435i/depth_stream.hpp"
+#include "strata/drivers/d435i/imu_driver.hpp"
+#include "strata/drivers/d435i/uvc_control.hpp"
+#include "strata/hal/linux/hid.hpp"
+#include "strata/hal/linux/usb.hpp"
+#include "strata/hal/soft/soft_hid_device.hpp"
+#include "strata/hal/soft/soft_usb_device.hpp"
+#include "strata/sim/d435i_emulator.hpp"
+
+namespace strata::apps {
+
+namespace {
+namespace d4 = drivers::d435i;
+
+constexpr std::uint16_t kIntelVendorId = 0x8086;
+constexpr std::uint16_t kD435iProductId = 0x0B3A;
+constexpr int kStreamingInterface = 1;
+constexpr int kImuPriority = 28;
+constexpr int kDepthPriority = 22;
+constexpr int kConsumerPriority = 10;
+constexpr core::Duration kImuPeriod = core::Duration::milliseconds(5);
+constexpr core::Duration kImuCost = core::Duration::microseconds(30);
+constexpr core::Duration kDepthPeriod = core::Duration::milliseconds(5);
+constexpr core::Duration kDepthCost = core::Duration::microseconds(150);  // one frame copy when one is due
+constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(20);
+constexpr core::Duration kConsumerCost = core::Duration::microseconds(10);
+constexpr std::size_t kDepthBuffers = 6;  // assembling + queue + one being consumed
+
+using ImuConsumer = QueueDrainTask<d4::D435iImuDriver::Queue, d4::ImuSample>;
+
+// Takes depth frames until the mapper takes over that role, releasing each buffer to the pool.
+class DepthConsumer final : public core::Task {
+ public:
+  DepthConsumer(std::string name, d4::DepthFrameAssembler::Queue& queue, core::BufferPool& pool)
+      : name_(std::move(name)), queue_(queue), pool_(pool) {}
+  std::string_view name() const override { return name_; }
+  void step(core::Timestamp) override {
+    d4::DepthFrame f;
+    while (queue_.try_pop(f)) (void)pool_.release(f.buffer);
+  }
+
+ private:
+  std::string name_;
+  d4::DepthFrameAssembler::Queue& queue_;
+  core::BufferPool& pool_;
+};
+
+struct Parts {
+  std::unique_ptr<sim::D435iEmulator> emulator;  // sim only
+  std::unique_ptr<hal::HidDevice> hid;
+  std::unique_ptr<hal::UsbDevice> usb;
+};
+
+class D435iDevice final : public DeviceRuntime {
+ public:
+  D435iDevice(std::string name, Parts parts, std::unique_ptr<core::BufferPool> pool, const core::Clock& clock,
+              const d4::D435iImuConfig& imu_config, const d4::DepthStreamConfig& depth_config)
+      : name_(std::move(name)),
+        parts_(std::move(parts)),
+        pool_(std::move(pool)),
+        depth_config_(depth_config),
+        imu_(std::make_unique<d4::D435iImuDriver>(name_ + ".imu", *parts_.hid, clock, imu_config)),
+        depth_(std::make_unique<d4::D435iDepthDriver>(name_ + ".depth", *parts_.usb, *pool_, depth_config)),
+        imu_consumer_(std::make_unique<ImuConsumer>(name_ + ".imu_consumer", imu_->samples())),
+        depth_consumer_(std::make_unique<DepthConsumer>(name_ + ".depth_consumer", depth_->frames(), *pool_)) {}
+
+  std::string_view name() const override { return name_; }
+  std::string_view kind() const override { return "d435i"; }
+
+  core::InitStatus register_tasks(rtos_sim::Executive& executive) override {
+    // UVC probe/commit of the Z16 profile before streaming (start-up: control transfers may wait).
+    d4::StreamControl want;
+    want.frame_interval_100ns = static_cast<std::uint32_t>(10'000'000 / depth_config_.fps);
+    const auto committed = d4::probe_and_commit(*parts_.usb, kStreamingInterface, want, depth_config_.frame_bytes());
+    if (!committed.ok()) {
+      return core::InitError{committed.error().code(),
+                             "d435i " + name_ + ": UVC probe/commit failed: " + committed.error().what()};
+    }
+    STRATA_CHECK(add_periodic_task(executive, *imu_, kImuPeriod, kImuPriority, kImuCost));
+    STRATA_CHECK(add_periodic_task(executive, *depth_, kDepthPeriod, kDepthPriority, kDepthCost));
+    STRATA_CHECK(add_periodic_task(executive, *imu_consumer_, kConsumerPeriod, kConsumerPriority, kConsumerCost));
+    STRATA_CHECK(add_periodic_task(executive, *depth_consumer_, kConsumerPeriod, kConsumerPriority, kConsumerCost));
+    return core::Ok{};
+  }
+
+  DeviceHealth health() const override {
+    const d4::D435iImuStats i = imu_->stats();
+    const d4::DepthStreamStats d = depth_->stats();
+    DeviceHealth h;
+    h.samples = i.accel_samples + i.gyro_samples + d.frames;
+    h.drops = i.queue_drops + d.queue_drops + d.lost_frames + d.pool_exhausted;
+    h.errors = i.malformed_reports + i.read_errors + i.enable_failures + d.short_frames + d.oversize_frames +
+               d.error_frames + d.bad_headers + d.read_errors;
+    h.connected = parts_.hid->connected() && parts_.usb->connected() && d.frames > 0;
+    return h;
+  }
+
+  void shutdown() override {}
+
+ private:
+  std::string name_;
+  Parts parts_;
+  std::unique_ptr<core::BufferPool> pool_;
+  d4::DepthStreamConfig depth_config_;
+  std::unique_ptr<d4::D435iImuDriver> imu_;
+  std::unique_ptr<d4::D435iDepthDriver> depth_;
+  std::unique_ptr<ImuConsumer> imu_consumer_;
+  std::unique_ptr<DepthConsumer> depth_consumer_;
+};
+
+}  // namespace
+
+core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceConfig& config,
+                                                                   const DeviceContext& context) {
+  const ConfigReader r(context.source, "devices." + config.name);
+  const YAML::Node& s = config.settings;
+  STRATA_CHECK(r.only_keys(s, {"width", "height", "fps", "accel_rate_hz", "gyro_rate_hz", "serial"}));
+  STRATA_TRY(width, r.integer_or(s, "width", 848, 256, 1280));
+  STRATA_TRY(height, r.integer_or(s, "height", 480, 144, 720));
+  STRATA_TRY(fps, r.integer_or(s, "fps", 30, 6, 90));
+  STRATA_TRY(accel_rate, r.integer_or(s, "accel_rate_hz", 250, 63, 250));
+  STRATA_TRY(gyro_rate, r.integer_or(s, "gyro_rate_hz", 400, 200, 400));
+  STRATA_TRY(serial, r.string_or(s, "serial", ""));
+  if (accel_rate != 63 && accel_rate != 250) return r.error(s["accel_rate_hz"], "accel_rate_hz", "must be 63 or 250");
+  if (gyro_rate != 200 && gyro_rate != 400) return r.error(s["gyro_rate_hz"], "gyro_rate_hz", "must be 200 or 400");
+  d4::D435iImuConfig imu_config;
+  imu_config.accel_rate_hz = static_cast<int>(accel_rate);
+  imu_config.gyro_rate_hz = static_cast<int>(gyro_rate);
+  d4::DepthStreamConfig depth_config;
+  depth_config.width = static_cast<std::uint16_t>(width);
+  depth_config.height = static_cast<std::uint16_t>(height);
+  depth_config.fps = static_cast<int>(fps);
+
+  auto pool = std::make_unique<core::BufferPool>();
+  STRATA_CHECK(pool->init(kDepthBuffers, depth_config.frame_bytes(), ("d435i depth " + config.name).c_str()));
+
+  Parts parts;
+  if (context.backend == Backend::sim) {
+    sim::D435iEmulatorConfig emulator_config;
+    emulator_config.width = depth_config.width;
+    emulator_config.height = depth_config.height;
+    emulator_config.fps = depth_config.fps;
+    emulator_config.seed = context.seed;
+    emulator_config.require_commit = true;
+    parts.emulator = std::make_unique<sim::D435iEmulator>(emulator_config);
+    parts.hid = std::make_unique<hal::soft::SoftHidDevice>("sim:" + config.name + ".hid", *context.clock, *parts.emulator);
+    parts.usb = std::make_unique<hal::soft::SoftUsbDevice>("sim:" + config.name + ".usb", *context.clock, *parts.emulator);
+  } else {
+    auto hid = hal::linux_backend::open_hid(hal::HidConfig{kIntelVendorId, kD435iProductId, -1});
+    if (!hid.ok()) return core::InitError{hid.error().code, "d435i " + config.name + ": " + hid.error().message};
+    auto usb = hal::linux_backend::open_usb(hal::UsbConfig{kIntelVendorId, kD435iProductId, serial});
+    if (!usb.ok()) return core::InitError{usb.error().code, "d435i " + config.name + ": " + usb.error().message};
+    parts.hid = std::move(hid).value();
+    parts.usb = std::move(usb).value();
+  }
+  return std::unique_ptr<DeviceRuntime>(std::make_unique<D435iDevice>(config.name, std::move(parts), std::move(pool),
+                                                                      *context.clock, imu_config, depth_config));
+}
+
+}  // namespace strata::apps

@@ -1,0 +1,134 @@
+#pragma once
+// An Intel RealSense D435i for the software HAL.
+//  * IMU: behind hal::soft::HidEmulator. Feature reports 1 (accel) and 2 (gyro) power a sensor on
+//    (power = 2) at the rate their `report` field names (§3.4 table); enabled sensors stream 32-byte
+//    input reports at that rate, stamped with a µs device counter that the test can make wrap
+//    (set_device_counter near 2^32), jump (inject_counter_jump) or repeat (repeat_next_timestamps).
+//    The camera sits level and still: the accelerometer reads the reaction to gravity, −9.80665 m/s²
+//    on the depth frame's y axis (y points down), stored in IMU axes via diag(−1, 1, −1); plus
+//    Gaussian noise and a constant gyro bias.
+//  * Depth: behind hal::soft::UsbEmulator. Bulk IN on kDepthEndpoint returns one UVC payload per frame
+//    period (12-byte header with PTS/SCR + W·H·2 bytes of Z16): a plane at 2 m with a box at 1.5 m in
+//    the middle third. Control transfers: VS probe/commit (class SET_CUR/GET_CUR, selectors 1/2, the
+//    34-byte UVC 1.1 block; the device fills dwMaxVideoFrameSize = W·H·2) and HW-monitor commands on the
+//    depth XU (unit 3, selector 1): GVD (fw 5.16.0.1 @12, BMI055 id 0xFA @124, IMU present @178) and
+//    GET_ADV depth table (9) with depth units 1000 µm; other opcodes answer −1. With require_commit the
+//    bulk endpoint stays silent until a commit.
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "strata/core/random.hpp"
+#include "strata/hal/soft/soft_hid_device.hpp"
+#include "strata/hal/soft/soft_usb_device.hpp"
+
+namespace strata::sim {
+
+// The emulator encodes its reports itself (it shares no code with the driver, so a codec bug cannot
+// hide in both).
+struct D435iVec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+struct D435iEmulatorConfig {
+  D435iVec3 specific_force{0.0, -9.80665, 0.0};  // m/s², depth frame (level, still: reaction to gravity)
+  D435iVec3 angular_rate{0.0, 0.0, 0.0};         // rad/s, depth frame
+  D435iVec3 gyro_bias{0.002, -0.001, 0.0005};    // rad/s
+  double accel_noise = 0.02;   // m/s² (1σ)
+  double gyro_noise = 0.002;   // rad/s (1σ)
+  std::uint64_t seed = 7;
+  std::uint32_t initial_counter_us = 1'000'000;
+  // Depth
+  std::uint16_t width = 640, height = 480;
+  int fps = 30;
+  std::uint16_t plane_mm = 2000, box_mm = 1500;  // depth units 1 mm (default 1000 µm)
+  bool require_commit = false;
+  std::uint32_t depth_units_um = 1000;
+};
+
+class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::UsbEmulator {
+ public:
+  static constexpr std::uint8_t kDepthEndpoint = 0x82;  // bulk IN of the depth streaming interface
+  static constexpr std::size_t kDepthHeaderBytes = 12;
+
+  explicit D435iEmulator(const D435iEmulatorConfig& config = {});
+
+  // HidEmulator
+  void produce_reports(core::Timestamp now, hal::soft::HidReportSink& sink) override;
+  core::Status set_feature(std::span<const std::uint8_t> report, core::Timestamp now) override;
+  core::Result<std::size_t> get_feature(std::span<std::uint8_t> buf, core::Timestamp now) override;
+
+  // UsbEmulator
+  core::Result<std::size_t> control(const hal::UsbSetup& setup, std::span<std::uint8_t> data,
+                                    core::Timestamp now) override;
+  core::Result<std::size_t> bulk(std::uint8_t endpoint, std::span<std::uint8_t> data, core::Timestamp now) override;
+  core::Result<std::size_t> interrupt(std::uint8_t endpoint, std::span<std::uint8_t> data,
+                                      core::Timestamp now) override;
+  void on_reenumerated(core::Timestamp now) override;
+
+  // Fault injection on the device clock (applies to IMU reports and depth PTS).
+  void set_device_counter(std::uint32_t us, core::Timestamp at);  // e.g. 0xFFFFFFFF − 500000 to force a wrap
+  void inject_counter_jump(core::Duration d);                     // counter leaps by d from now on
+  void repeat_next_timestamps(int n);                             // the next n IMU reports repeat a stamp
+  // Depth faults: the next payload is cut short / the next n frames are skipped (FID keeps toggling).
+  void truncate_next_payload(std::size_t bytes) { truncate_next_ = bytes; }
+  void skip_next_frames(int n) { skip_frames_ = n; }
+  void set_error_bit_next() { error_next_ = true; }
+  // Power-on state (the re-plugged device): both sensors off, counter restarts.
+  void power_cycle(core::Timestamp now);
+
+  int accel_rate_hz() const { return sensors_[0].rate_hz; }
+  int gyro_rate_hz() const { return sensors_[1].rate_hz; }
+  bool accel_on() const { return sensors_[0].on; }
+  bool gyro_on() const { return sensors_[1].on; }
+  std::uint64_t reports_sent() const { return reports_sent_; }
+  std::uint64_t frames_sent() const { return frames_sent_; }
+  bool committed() const { return committed_; }
+  std::uint64_t hwm_commands() const { return hwm_commands_; }
+  std::size_t depth_payload_bytes() const { return kDepthHeaderBytes + std::size_t{config_.width} * config_.height * 2; }
+  // Expected depth (mm) of the scene at pixel (u, v).
+  std::uint16_t scene_depth_mm(std::uint16_t u, std::uint16_t v) const;
+
+ private:
+  struct Feature {
+    std::uint8_t report_id = 0, connection_type = 1, sensor_state = 1, power = 6, min_report = 1;
+    std::uint16_t report = 0, unknown = 0;
+  };
+  struct Sensor {
+    Feature feature;
+    bool on = false;
+    int rate_hz = 0;
+    core::Timestamp next{};
+  };
+  std::uint32_t counter_at(core::Timestamp t) const;
+  void emit(int index, core::Timestamp t, hal::soft::HidReportSink& sink);
+
+  D435iEmulatorConfig config_;
+  core::Rng rng_;
+  Sensor sensors_[2];
+  core::Timestamp counter_epoch_{};
+  std::uint64_t counter_base_us_ = 0;
+  std::int64_t jump_us_ = 0;
+  int repeats_left_ = 0;
+  std::uint64_t last_stamp_[2]{};
+  std::uint64_t reports_sent_ = 0;
+  // Depth
+  bool depth_started_ = false;
+  core::Timestamp next_frame_{};
+  std::uint64_t frame_index_ = 0;
+  std::uint64_t frames_sent_ = 0;
+  bool fid_ = false;
+  std::size_t truncate_next_ = 0;
+  int skip_frames_ = 0;
+  bool error_next_ = false;
+  // Control plane
+  std::array<std::uint8_t, 34> probe_{};
+  std::array<std::uint8_t, 34> commit_{};
+  bool committed_ = false;
+  std::array<std::uint8_t, 1024> hwm_answer_{};
+  std::size_t hwm_answer_len_ = 0;
+  std::uint64_t hwm_commands_ = 0;
+  void run_hwm(std::span<const std::uint8_t> cmd);
+};
+
+}  // namespace strata::sim

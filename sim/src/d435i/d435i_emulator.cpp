@@ -1,0 +1,304 @@
+#include "strata/sim/d435i_emulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <cstring>
+
+namespace strata::sim {
+
+namespace {
+constexpr std::uint8_t kPowerOn = 2;
+constexpr std::uint8_t kPowerOff = 6;
+constexpr std::size_t kReportBytes = 32;
+constexpr std::size_t kFeatureBytes = 9;
+constexpr double kG = 9.80665;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kAccelLsb = 0.001 * kG;          // m/s² per count
+constexpr double kGyroLsb = 0.1 * kPi / 180.0;    // rad/s per count
+constexpr double kAlign[3] = {-1.0, 1.0, -1.0};   // IMU↔depth, its own inverse
+
+std::int16_t to_counts(double v, double lsb) {
+  const double r = std::nearbyint(v / lsb);
+  if (r > 32767.0) return 32767;
+  if (r < -32768.0) return -32768;
+  return static_cast<std::int16_t>(r);
+}
+void put16(std::uint8_t* p, std::uint16_t v) {
+  p[0] = static_cast<std::uint8_t>(v);
+  p[1] = static_cast<std::uint8_t>(v >> 8);
+}
+// §3.4 Linux table: report = 1000 / k, k from {63:1, 200:2, 250:3, 400:4}.
+int rate_for(std::uint8_t id, std::uint16_t report) {
+  if (id == 1) return report == 1000 ? 63 : report == 333 ? 250 : 0;
+  return report == 500 ? 200 : report == 250 ? 400 : 0;
+}
+}  // namespace
+
+D435iEmulator::D435iEmulator(const D435iEmulatorConfig& config) : config_(config), rng_(config.seed) {
+  power_cycle(core::Timestamp{});
+}
+
+void D435iEmulator::power_cycle(core::Timestamp now) {
+  for (int i = 0; i < 2; ++i) {
+    Sensor& s = sensors_[i];
+    s = Sensor{};
+    s.feature.report_id = static_cast<std::uint8_t>(i + 1);
+    s.feature.power = kPowerOff;
+    s.feature.report = i == 0 ? std::uint16_t{1000} : std::uint16_t{500};
+  }
+  counter_epoch_ = now;
+  counter_base_us_ = config_.initial_counter_us;
+  jump_us_ = 0;
+  repeats_left_ = 0;
+  depth_started_ = false;
+  committed_ = false;
+}
+
+std::uint32_t D435iEmulator::counter_at(core::Timestamp t) const {
+  const std::int64_t elapsed_us = (t - counter_epoch_).ns / 1000;
+  return static_cast<std::uint32_t>(static_cast<std::int64_t>(counter_base_us_) + elapsed_us + jump_us_);
+}
+
+void D435iEmulator::set_device_counter(std::uint32_t us, core::Timestamp at) {
+  counter_base_us_ = us;
+  counter_epoch_ = at;
+  jump_us_ = 0;
+}
+
+void D435iEmulator::inject_counter_jump(core::Duration dur) { jump_us_ += dur.ns / 1000; }
+
+void D435iEmulator::repeat_next_timestamps(int n) { repeats_left_ = n; }
+
+void D435iEmulator::emit(int index, core::Timestamp t, hal::soft::HidReportSink& sink) {
+  D435iVec3 v;
+  double lsb;
+  if (index == 0) {
+    v = config_.specific_force;
+    v.x += rng_.normal(0.0, config_.accel_noise);
+    v.y += rng_.normal(0.0, config_.accel_noise);
+    v.z += rng_.normal(0.0, config_.accel_noise);
+    lsb = kAccelLsb;
+  } else {
+    v.x = config_.angular_rate.x + config_.gyro_bias.x + rng_.normal(0.0, config_.gyro_noise);
+    v.y = config_.angular_rate.y + config_.gyro_bias.y + rng_.normal(0.0, config_.gyro_noise);
+    v.z = config_.angular_rate.z + config_.gyro_bias.z + rng_.normal(0.0, config_.gyro_noise);
+    lsb = kGyroLsb;
+  }
+  std::uint64_t stamp = counter_at(t);
+  if (repeats_left_ > 0 && last_stamp_[index] != 0) {
+    stamp = last_stamp_[index];
+    --repeats_left_;
+  }
+  last_stamp_[index] = stamp;
+  std::array<std::uint8_t, kReportBytes> b{};
+  b[0] = static_cast<std::uint8_t>(index + 1);
+  for (int i = 0; i < 8; ++i) b[2 + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
+  put16(&b[10], static_cast<std::uint16_t>(to_counts(kAlign[0] * v.x, lsb)));
+  put16(&b[12], static_cast<std::uint16_t>(to_counts(kAlign[1] * v.y, lsb)));
+  put16(&b[14], static_cast<std::uint16_t>(to_counts(kAlign[2] * v.z, lsb)));
+  sink.report(b, t);
+  ++reports_sent_;
+}
+
+void D435iEmulator::produce_reports(core::Timestamp now, hal::soft::HidReportSink& sink) {
+  const core::Duration max_backlog = core::Duration::seconds(1);
+  for (Sensor& s : sensors_) {
+    if (s.on && s.next < now - max_backlog) s.next = now - max_backlog;
+  }
+  for (;;) {
+    int pick = -1;
+    for (int i = 0; i < 2; ++i) {
+      const Sensor& s = sensors_[i];
+      if (!s.on || s.next > now) continue;
+      if (pick < 0 || s.next < sensors_[pick].next) pick = i;
+    }
+    if (pick < 0) return;
+    Sensor& s = sensors_[pick];
+    emit(pick, s.next, sink);
+    s.next += core::Duration::nanoseconds(1'000'000'000 / s.rate_hz);
+  }
+}
+
+core::Status D435iEmulator::set_feature(std::span<const std::uint8_t> r, core::Timestamp now) {
+  if (r.size() < kFeatureBytes) return core::Status{core::ErrorCode::invalid_argument, "feature report < 9 bytes"};
+  const std::uint8_t id = r[0];
+  if (id != 1 && id != 2) return core::Status{core::ErrorCode::invalid_argument, "no such feature report"};
+  Sensor& s = sensors_[id - 1];
+  const auto report = static_cast<std::uint16_t>(r[5] | (r[6] << 8));
+  const int rate = rate_for(id, report);
+  if (rate == 0) return core::Status{core::ErrorCode::invalid_argument, "unsupported report interval"};
+  s.feature.power = r[3];
+  s.feature.report = report;
+  const bool was_on = s.on;
+  s.on = s.feature.power == kPowerOn;
+  s.rate_hz = rate;
+  if (s.on && !was_on) s.next = now + core::Duration::nanoseconds(1'000'000'000 / rate);
+  return core::Status::success();
+}
+
+core::Result<std::size_t> D435iEmulator::get_feature(std::span<std::uint8_t> buf, core::Timestamp /*now*/) {
+  if (buf.size() < kFeatureBytes) return core::Status{core::ErrorCode::invalid_argument, "buffer < 9 bytes"};
+  const std::uint8_t id = buf[0];
+  if (id != 1 && id != 2) return core::Status{core::ErrorCode::invalid_argument, "no such feature report"};
+  const Feature& f = sensors_[id - 1].feature;
+  buf[1] = f.connection_type;
+  buf[2] = f.sensor_state;
+  buf[3] = f.power;
+  buf[4] = f.min_report;
+  put16(&buf[5], f.report);
+  put16(&buf[7], f.unknown);
+  return kFeatureBytes;
+}
+
+std::uint16_t D435iEmulator::scene_depth_mm(std::uint16_t u, std::uint16_t v) const {
+  const bool in_box = u >= config_.width / 3 && u < 2 * config_.width / 3 && v >= config_.height / 3 &&
+                      v < 2 * config_.height / 3;
+  return in_box ? config_.box_mm : config_.plane_mm;
+}
+
+void D435iEmulator::run_hwm(std::span<const std::uint8_t> cmd) {
+  ++hwm_commands_;
+  hwm_answer_.fill(0);
+  auto put32 = [](std::uint8_t* p, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+  };
+  auto get32 = [&](std::size_t off) {
+    return static_cast<std::uint32_t>(cmd[off]) | (static_cast<std::uint32_t>(cmd[off + 1]) << 8) |
+           (static_cast<std::uint32_t>(cmd[off + 2]) << 16) | (static_cast<std::uint32_t>(cmd[off + 3]) << 24);
+  };
+  if (cmd.size() < 24 || cmd[2] != 0xAB || cmd[3] != 0xCD) {
+    put32(hwm_answer_.data(), 0xFFFFFFFFu);
+    hwm_answer_len_ = 4;
+    return;
+  }
+  const std::uint32_t opcode = get32(4);
+  const std::uint32_t p1 = get32(8);
+  std::uint8_t* data = hwm_answer_.data() + 4;
+  if (opcode == 0x10) {  // GVD
+    put32(hwm_answer_.data(), opcode);
+    data[12] = 5;
+    data[13] = 16;
+    data[14] = 0;
+    data[15] = 1;
+    data[124] = 0xFA;
+    data[178] = 1;
+    hwm_answer_len_ = 4 + 256;
+  } else if (opcode == 0x2C && p1 == 9) {  // GET_ADV depth table control
+    put32(hwm_answer_.data(), opcode);
+    put32(data, config_.depth_units_um);
+    put32(data + 4, 0);
+    put32(data + 8, 65535);
+    put32(data + 12, 0);
+    put32(data + 16, 0);
+    hwm_answer_len_ = 4 + 20;
+  } else {
+    put32(hwm_answer_.data(), 0xFFFFFFFFu);  // −1: not supported by this emulator
+    hwm_answer_len_ = 4;
+  }
+}
+
+core::Result<std::size_t> D435iEmulator::control(const hal::UsbSetup& setup, std::span<std::uint8_t> data,
+                                                 core::Timestamp /*now*/) {
+  const std::uint8_t selector = static_cast<std::uint8_t>(setup.value >> 8);
+  const std::uint8_t unit = static_cast<std::uint8_t>(setup.index >> 8);
+  const bool set = setup.request_type == 0x21 && setup.request == 0x01;
+  const bool get = setup.request_type == 0xA1 && setup.request == 0x81;
+  if (!set && !get) return core::Status{core::ErrorCode::unsupported, "D435i emulator: request not emulated"};
+  if (unit == 3 && selector == 1) {  // depth XU: HW monitor
+    if (set) {
+      run_hwm(data);
+      return data.size();
+    }
+    const std::size_t n = std::min(data.size(), hwm_answer_len_);
+    std::memcpy(data.data(), hwm_answer_.data(), n);
+    return n;
+  }
+  if (unit == 0 && (selector == 1 || selector == 2)) {  // VS probe / commit
+    std::array<std::uint8_t, 34>& block = selector == 1 ? probe_ : commit_;
+    if (set) {
+      const std::size_t n = std::min(data.size(), block.size());
+      block.fill(0);
+      std::memcpy(block.data(), data.data(), n);
+      // The device decides dwMaxVideoFrameSize and dwMaxPayloadTransferSize.
+      const std::uint32_t frame = static_cast<std::uint32_t>(config_.width) * config_.height * 2;
+      const std::uint32_t payload = frame + static_cast<std::uint32_t>(kDepthHeaderBytes);
+      for (int i = 0; i < 4; ++i) {
+        block[18 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(frame >> (8 * i));
+        block[22 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(payload >> (8 * i));
+      }
+      if (selector == 2) {
+        committed_ = true;
+        depth_started_ = false;
+      }
+      return n;
+    }
+    const std::size_t n = std::min(data.size(), block.size());
+    std::memcpy(data.data(), block.data(), n);
+    return n;
+  }
+  return core::Status{core::ErrorCode::unsupported, "D435i emulator: control not emulated"};
+}
+
+core::Result<std::size_t> D435iEmulator::interrupt(std::uint8_t /*endpoint*/, std::span<std::uint8_t> /*data*/,
+                                                   core::Timestamp /*now*/) {
+  return std::size_t{0};
+}
+
+void D435iEmulator::on_reenumerated(core::Timestamp now) { power_cycle(now); }
+
+core::Result<std::size_t> D435iEmulator::bulk(std::uint8_t endpoint, std::span<std::uint8_t> data, core::Timestamp now) {
+  if (endpoint != kDepthEndpoint) return core::Status{core::ErrorCode::invalid_argument, "no such bulk endpoint"};
+  if (config_.require_commit && !committed_) return std::size_t{0};
+  const core::Duration period = core::Duration::nanoseconds(1'000'000'000 / config_.fps);
+  if (!depth_started_) {
+    depth_started_ = true;
+    next_frame_ = now + period;
+    frame_index_ = 0;
+  }
+  if (now < next_frame_) return std::size_t{0};
+  // Frames the host did not collect in time are gone; the FID keeps toggling per frame produced.
+  const std::int64_t behind = (now - next_frame_).ns / period.ns;
+  frame_index_ += static_cast<std::uint64_t>(behind);
+  const core::Timestamp frame_time = next_frame_ + period * behind;
+  next_frame_ = frame_time + period;
+  const std::uint64_t index = frame_index_++;
+  if (skip_frames_ > 0) {
+    --skip_frames_;
+    return std::size_t{0};
+  }
+  const std::size_t total = depth_payload_bytes();
+  if (data.size() < total) return core::Status{core::ErrorCode::capacity_exceeded, "bulk buffer too small"};
+  std::uint8_t* p = data.data();
+  p[0] = static_cast<std::uint8_t>(kDepthHeaderBytes);
+  std::uint8_t info = 0x80 | 0x08 | 0x04 | 0x02 | ((index & 1u) ? 0x01 : 0x00);  // EOH SCR PTS EOF FID
+  if (error_next_) {
+    info |= 0x40;
+    error_next_ = false;
+  }
+  p[1] = info;
+  const std::uint32_t pts = counter_at(frame_time);
+  const std::uint32_t stc = counter_at(now);
+  const auto sof = static_cast<std::uint16_t>((now.ns / 1'000'000) & 0x7FF);
+  for (int i = 0; i < 4; ++i) p[2 + i] = static_cast<std::uint8_t>(pts >> (8 * i));
+  for (int i = 0; i < 4; ++i) p[6 + i] = static_cast<std::uint8_t>(stc >> (8 * i));
+  p[10] = static_cast<std::uint8_t>(sof);
+  p[11] = static_cast<std::uint8_t>(sof >> 8);
+  std::uint8_t* px = p + kDepthHeaderBytes;
+  for (std::uint16_t v = 0; v < config_.height; ++v) {
+    for (std::uint16_t u = 0; u < config_.width; ++u) {
+      const std::uint16_t z = scene_depth_mm(u, v);
+      *px++ = static_cast<std::uint8_t>(z);
+      *px++ = static_cast<std::uint8_t>(z >> 8);
+    }
+  }
+  ++frames_sent_;
+  if (truncate_next_ > 0) {
+    const std::size_t n = std::min(truncate_next_, total);
+    truncate_next_ = 0;
+    return n;
+  }
+  return total;
+}
+
+}  // namespace strata::sim
