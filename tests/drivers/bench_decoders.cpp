@@ -3,11 +3,15 @@
 //   UBX: a 115200-baud line full of NAV-PVT (11 520 B/s; receivers send far less)
 //   RPLIDAR: an A2M12 line at 256000 baud full of standard nodes (25 600 B/s)
 //   DroneCAN: a 1 Mbit/s bus full of 8-byte extended frames (~7 700 frames/s)
+//   BMI055 FIFO: both dies at 2 kHz (4 000 frames/s)
+//   D435i HID IMU: accelerometer 250 Hz + gyroscope 400 Hz (650 reports/s)
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <vector>
 
+#include "strata/drivers/bmi055/fifo_decode.hpp"
+#include "strata/drivers/d435i/hid_imu.hpp"
 #include "strata/drivers/gimbal/dronecan_transport.hpp"
 #include "strata/drivers/gimbal/gimbal_messages.hpp"
 #include "strata/drivers/gnss/ubx_decoder.hpp"
@@ -21,6 +25,8 @@ using namespace strata;
 constexpr double kUbxPeakBytesPerSecond = 115200.0 / 10.0;
 constexpr double kRplidarPeakBytesPerSecond = 256000.0 / 10.0;
 constexpr double kCanPeakFramesPerSecond = 7700.0;
+constexpr double kBmi055PeakFramesPerSecond = 4000.0;
+constexpr double kD435iPeakReportsPerSecond = 650.0;
 
 std::vector<std::uint8_t> nav_pvt_stream(int frames) {
   std::vector<std::uint8_t> out;
@@ -115,8 +121,49 @@ void BM_DroneCanStatusReassembly(benchmark::State& state) {
   state.counters["x_peak"] = benchmark::Counter(n / kCanPeakFramesPerSecond, benchmark::Counter::kIsRate);
 }
 
+void BM_Bmi055FifoBurst(benchmark::State& state) {
+  // A full 32-frame accelerometer FIFO burst, 12-bit left-justified samples.
+  std::vector<std::uint8_t> burst(32 * 6);
+  for (std::size_t i = 0; i < burst.size(); ++i) burst[i] = static_cast<std::uint8_t>(i * 37 + 11);
+  drivers::bmi055::DecodedFrame out[32];
+  const double scale = drivers::bmi055::accel_mps2_per_lsb(0x0C);
+  std::size_t decoded = 0;
+  for (auto _ : state) {
+    decoded += drivers::bmi055::decode_accel_fifo(burst, scale, out);
+    benchmark::DoNotOptimize(out);
+  }
+  const double frames = static_cast<double>(decoded);
+  state.SetItemsProcessed(static_cast<std::int64_t>(frames));
+  state.counters["x_peak"] = benchmark::Counter(frames / kBmi055PeakFramesPerSecond, benchmark::Counter::kIsRate);
+}
+
+void BM_D435iImuReport(benchmark::State& state) {
+  drivers::d435i::RawImuReport r;
+  r.report_id = static_cast<std::uint8_t>(drivers::d435i::ImuSensor::gyro);
+  r.timestamp_us = 123456789;
+  r.x = 10;
+  r.y = -20;
+  r.z = 30;
+  std::array<std::uint8_t, drivers::d435i::kImuReportBytes> bytes{};
+  drivers::d435i::encode_imu_report(r, bytes);
+  std::uint64_t parsed = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bytes.data());  // the parse cannot be hoisted out of the loop
+    benchmark::ClobberMemory();
+    const auto p = drivers::d435i::parse_imu_report(bytes);
+    const auto v = drivers::d435i::to_depth_frame(drivers::d435i::ImuSensor::gyro, p.value().x, p.value().y, p.value().z);
+    benchmark::DoNotOptimize(v);
+    parsed += p.ok() ? 1 : 0;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(parsed));
+  state.counters["x_peak"] =
+      benchmark::Counter(static_cast<double>(parsed) / kD435iPeakReportsPerSecond, benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
+BENCHMARK(BM_Bmi055FifoBurst);
+BENCHMARK(BM_D435iImuReport);
 BENCHMARK(BM_UbxNavPvt);
 BENCHMARK(BM_RplidarStandardNodes);
 BENCHMARK(BM_DroneCanStatusReassembly);
