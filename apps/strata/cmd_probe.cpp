@@ -11,6 +11,7 @@
 #include "strata/core/clock.hpp"
 #include "strata/drivers/gnss/gnss_driver.hpp"
 #include "strata/drivers/rplidar/driver.hpp"
+#include "strata/hal/linux/enumerate.hpp"
 #include "strata/hal/linux/serial.hpp"
 
 namespace strata::cli {
@@ -22,8 +23,11 @@ extern "C" void on_probe_signal(int) { g_stop.store(true, std::memory_order_rela
 
 int usage(FILE* out) {
   std::fputs(
-      "usage: strata probe rplidar --port PATH [--baud N] [--revolutions N] [--mode standard|express]\n"
+      "usage: strata probe devices\n"
+      "       strata probe rplidar --port PATH [--baud N] [--revolutions N] [--mode standard|express]\n"
       "       strata probe gnss --port PATH [--baud N] [--count N]\n"
+      "devices: lists what this board has: USB devices (Strata's marked), CAN interfaces, serial\n"
+      "ports, cameras, SPI, I2C and GPIO nodes.\n"
       "rplidar: talks to an RPLIDAR A2 (or anything that speaks its protocol): prints its info and health,\n"
       "then one line per sample (angle_deg distance_mm quality) for N revolutions (default 1).\n"
       "Talks to a u-blox receiver (or anything that speaks UBX): prints one line per NAV-PVT solution\n"
@@ -137,11 +141,38 @@ int probe_rplidar(const std::string& port_path, long baud, long revolutions, boo
   return done == revolutions ? 0 : 1;
 }
 
+int probe_devices() {
+  namespace lb = hal::linux_backend;
+  const auto usb = lb::list_usb_devices();
+  if (!usb.ok()) {
+    std::printf("usb: %s\n", usb.error().message.c_str());
+  } else {
+    std::printf("usb: %zu device(s)\n", usb.value().size());
+    for (const lb::UsbDeviceInfo& d : usb.value()) {
+      std::printf("  %03u:%03u %04x:%04x %s\n", d.bus, d.address, d.vendor_id, d.product_id, d.known_as.c_str());
+    }
+  }
+  const auto print_list = [](const char* what, const std::vector<std::string>& items) {
+    std::printf("%s:", what);
+    if (items.empty()) std::printf(" none");
+    for (const std::string& i : items) std::printf(" %s", i.c_str());
+    std::printf("\n");
+  };
+  print_list("can", lb::list_can_interfaces());
+  print_list("serial", lb::list_device_nodes({"ttyUSB", "ttyACM", "ttyTHS", "ttyAMA", "ttyS"}));
+  print_list("video", lb::list_device_nodes({"video"}));
+  print_list("spi", lb::list_device_nodes({"spidev"}));
+  print_list("i2c", lb::list_device_nodes({"i2c-"}));
+  print_list("gpio", lb::list_device_nodes({"gpiochip"}));
+  return 0;
+}
+
 }  // namespace
 
 int cmd_probe(int argc, char** argv) {
   if (argc < 1 || std::strcmp(argv[0], "--help") == 0) return usage(argc < 1 ? stderr : stdout);
   const std::string device = argv[0];
+  if (device == "devices") return probe_devices();
   std::string port;
   long baud = 115200, count = 10, revolutions = 1;
   bool express = false;

@@ -6,3 +6,4 @@ strata_add_test(hal_linux_open_failure_test SOURCES linux_open_failure_test.cpp 
 strata_add_test(hal_linux_logic_test
   SOURCES linux_can_codec_test.cpp linux_frame_copy_test.cpp linux_kernel_time_test.cpp
   DEPS strata::hal)
+strata_add_test(hal_linux_enumerate_test SOURCES linux_enumerate_test.cpp DEPS strata::hal)

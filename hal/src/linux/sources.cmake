@@ -1,5 +1,6 @@
 # Linux backend of the HAL: termios, spidev, i2c-dev, libgpiod v1, SocketCAN, libusb, hidapi, V4L2.
 list(APPEND STRATA_HAL_SOURCES
+  src/linux/enumerate.cpp
   src/linux/can_bus.cpp
   src/linux/can_frame_codec.cpp
   src/linux/errno_status.cpp
