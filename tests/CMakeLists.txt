@@ -8,9 +8,11 @@ function(strata_add_test name)
   if(ARG_PORTABLE)
     list(APPEND labels portable)
   endif()
-  if(CMAKE_CROSSCOMPILING AND "concurrency" IN_LIST labels)
+  if(CMAKE_CROSSCOMPILING AND ARG_PORTABLE AND "concurrency" IN_LIST labels)
     # Debian 12's qemu-aarch64 (7.2) hangs in pthread_create of dynamically linked programs;
-    # statically linked ones run, so threaded tests are linked statically in the cross build.
+    # statically linked ones run, so portable threaded tests are linked statically in the cross build.
+    # A threaded test that links the HAL's Linux libraries (libgpiod, libusb, hidapi: shared only, and
+    # libusb needs libudev) cannot be static, so it is not PORTABLE.
     target_link_options(${name} PRIVATE -static)
   endif()
   # gtest_discover_tests (CMake 3.25) passes only the first element of a LABELS list, so the labels are

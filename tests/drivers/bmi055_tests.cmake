@@ -6,4 +6,4 @@ strata_add_test(drivers_bmi055_driver_test
   DEPS strata::drivers strata::sim PORTABLE)
 strata_add_test(drivers_bmi055_concurrency_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/bmi055_concurrency_test.cpp
-  DEPS strata::drivers strata::sim PORTABLE LABELS concurrency)
+  DEPS strata::drivers strata::sim LABELS concurrency)  # not PORTABLE: see tests/CMakeLists.txt
