@@ -18,12 +18,10 @@ namespace {
 namespace gb = drivers::gimbal;
 
 constexpr int kGimbalPriority = 18;
-constexpr int kCameraPriority = 16;
 constexpr int kConsumerPriority = 10;
 constexpr core::Duration kGimbalPeriod = core::Duration::milliseconds(5);
 constexpr core::Duration kGimbalCost = core::Duration::microseconds(25);
 constexpr core::Duration kCameraPeriod = core::Duration::milliseconds(20);
-constexpr core::Duration kCameraCost = core::Duration::microseconds(200);  // a frame copy in the V4L2 backend
 constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(50);
 constexpr core::Duration kConsumerCost = core::Duration::microseconds(10);
 constexpr std::size_t kFrameBuffers = 6;  // pending + queue + one being consumed, at 2 fps

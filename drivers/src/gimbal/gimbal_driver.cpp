@@ -114,7 +114,7 @@ void GimbalDriver::handle_status(const Transfer& t) {
     return;
   }
   const QuaternionXyzw& w = s.camera_orientation_in_body;
-  const Quaternion q{w.x, w.y, w.z, w.w};
+  const Quaternion q{static_cast<double>(w.x), static_cast<double>(w.y), static_cast<double>(w.z), static_cast<double>(w.w)};
   const double n = norm(q);
   // float16 keeps about three digits: a unit quaternion's norm is within 1e-2; anything else is bad data.
   if (!std::isfinite(n) || std::fabs(n - 1.0) > 0.02) {

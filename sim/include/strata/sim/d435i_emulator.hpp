@@ -117,7 +117,6 @@ class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::Usb
   core::Timestamp next_frame_{};
   std::uint64_t frame_index_ = 0;
   std::uint64_t frames_sent_ = 0;
-  bool fid_ = false;
   std::size_t truncate_next_ = 0;
   int skip_frames_ = 0;
   bool error_next_ = false;
