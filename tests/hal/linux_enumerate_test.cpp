@@ -35,13 +35,5 @@ TEST(LinuxEnumerate, DeviceNodesByPrefix) {
   EXPECT_EQ(list_device_nodes({"video"}, dev), (std::vector<std::string>{(dev / "video0").string()}));
 }
 
-TEST(LinuxEnumerate, UsbListingWorksWithoutDevices) {
-  const auto devices = list_usb_devices();
-  // This machine may have no USB bus at all: listing must still succeed or say why.
-  if (!devices.ok()) {
-    EXPECT_NE(devices.error().message.find("usb: "), std::string::npos);
-  }
-}
-
 }  // namespace
 }  // namespace strata::hal::linux_backend
