@@ -1,14 +1,75 @@
 # mapper: the tiled map (elevation/DSM, occupancy, orthophoto layers) in a fixed memory budget, with
-# its crash-safe on-disk tile store. Depends on core only: poses arrive as Eigen transforms from the
-# apps, which own the wiring from the estimator.
+# its crash-safe on-disk tile store and its exports. Depends on core only: poses arrive as Eigen
+# transforms from the apps, which own the wiring from the estimator.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# GeographicLib (the geodetic anchor's UTM zone, the georeferenced exports), found as the estimator
+# finds it (estimator/src/geo/sources.cmake): the cross build uses the native headers and the arm64
+# runtime library. A target of its own, GLOBAL so that the export tests can compute their truth with it.
+if(CMAKE_CROSSCOMPILING)
+  find_library(STRATA_MAPPER_GEOGRAPHICLIB_RUNTIME NAMES libGeographicLib.so.23 REQUIRED
+               PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
+  set(strata_mapper_geographiclib_include ${CMAKE_BINARY_DIR}/mapper-cross-include)
+  file(MAKE_DIRECTORY ${strata_mapper_geographiclib_include})
+  if(NOT EXISTS ${strata_mapper_geographiclib_include}/GeographicLib)
+    file(CREATE_LINK /usr/include/GeographicLib ${strata_mapper_geographiclib_include}/GeographicLib SYMBOLIC)
+  endif()
+else()
+  list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+  find_package(GeographicLib REQUIRED)
+  set(STRATA_MAPPER_GEOGRAPHICLIB_RUNTIME ${GeographicLib_LIBRARIES})
+  set(strata_mapper_geographiclib_include ${GeographicLib_INCLUDE_DIRS})
+endif()
+add_library(strata_mapper_geographiclib UNKNOWN IMPORTED GLOBAL)
+set_target_properties(strata_mapper_geographiclib PROPERTIES IMPORTED_LOCATION ${STRATA_MAPPER_GEOGRAPHICLIB_RUNTIME}
+                                                             INTERFACE_INCLUDE_DIRECTORIES ${strata_mapper_geographiclib_include})
+
+# GDAL (GeoTIFF/COG, PNG) and SQLite (MBTiles) are optional: the aarch64 cross build has neither for
+# arm64, and there the GIS exports report that the build lacks them. The cross build looks only for an
+# arm64 GDAL package config: FindGDAL would ask the build machine's gdal-config and find its amd64 library.
+find_package(GDAL CONFIG QUIET)
+if(NOT GDAL_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  find_package(GDAL QUIET)
+endif()
+find_package(SQLite3 QUIET)
+
+set(strata_mapper_export_sources
+  src/export/map_projection.cpp
+  src/export/map_sampler.cpp
+  src/export/utm_grid.cpp)
+set(strata_mapper_export_deps strata_mapper_geographiclib)
+if(TARGET GDAL::GDAL)
+  list(APPEND strata_mapper_export_sources
+    src/export/gdal_support.cpp
+    src/export/geotiff_export.cpp
+    src/export/png_encoder.cpp
+    src/export/web_tile_pyramid.cpp
+    src/export/xyz_tiles_export.cpp)
+  list(APPEND strata_mapper_export_deps GDAL::GDAL)
+  if(TARGET SQLite::SQLite3)
+    list(APPEND strata_mapper_export_sources src/export/mbtiles_export.cpp)
+    list(APPEND strata_mapper_export_deps SQLite::SQLite3)
+  else()
+    list(APPEND strata_mapper_export_sources src/export/without_mbtiles.cpp)
+  endif()
+else()
+  list(APPEND strata_mapper_export_sources src/export/without_gdal.cpp src/export/without_mbtiles.cpp)
+endif()
+message(STATUS "mapper GIS exports: GDAL ${GDAL_FOUND}, SQLite ${SQLite3_FOUND}")
+# For tests/mapper: the GIS export tests are added only where the exports can run.
+if(TARGET GDAL::GDAL)
+  set_property(GLOBAL PROPERTY STRATA_MAPPER_HAS_GDAL TRUE)
+endif()
 
 strata_add_module(mapper
   SOURCES
+    src/geodetic_anchor.cpp
     src/map_export.cpp
     src/ortho_integration.cpp
     src/tile.cpp
     src/tile_map.cpp
     src/tile_pool.cpp
     src/tile_store.cpp
-  DEPS strata::core Eigen3::Eigen)
+    ${strata_mapper_export_sources}
+  DEPS strata::core Eigen3::Eigen
+  PRIVATE_DEPS ${strata_mapper_export_deps})

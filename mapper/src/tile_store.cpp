@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cinttypes>
 #include <cstdio>
@@ -104,11 +105,26 @@ bool read_all(int fd, std::uint8_t* data, std::size_t n) {
   return true;
 }
 
-std::string manifest_text(const GridGeometry& g) {
+// The shortest text that reads back as exactly v (the anchor is compared on reopen).
+std::string exact(double v) {
+  char text[32];
+  const auto r = std::to_chars(text, text + sizeof text, v);
+  return std::string(text, r.ptr);
+}
+
+std::string manifest_text(const GridGeometry& g, const std::optional<MapGeoreference>& geo) {
   char text[160];
   std::snprintf(text, sizeof text, "strata tile map\nformat %u\ntile_edge_cells %d\nresolution_m %.17g\n",
                 kFormatVersion, kTileEdgeCells, g.resolution_m);
-  return text;
+  std::string manifest = text;
+  if (geo) {
+    // WGS84, ellipsoidal height; the UTM zone is derived, written so that a reader needs no GeographicLib.
+    manifest += "anchor lat_deg " + exact(geo->anchor.latitude_deg) + " lon_deg " + exact(geo->anchor.longitude_deg) +
+                " height_m " + exact(geo->anchor.height_m) + "\n";
+    manifest += "utm_zone " + std::to_string(geo->utm_zone) + (geo->utm_north ? " north" : " south") + " epsg " +
+                std::to_string(geo->epsg()) + "\n";
+  }
+  return manifest;
 }
 
 }  // namespace
@@ -137,21 +153,33 @@ struct TileStore::Buffers {
   }
 };
 
-TileStore::TileStore(std::filesystem::path dir, const GridGeometry& geometry, std::unique_ptr<Buffers> buffers)
-    : dir_(std::move(dir)), tiles_dir_((dir_ / "tiles").string()), geometry_(geometry), buffers_(std::move(buffers)) {}
+TileStore::TileStore(std::filesystem::path dir, const GridGeometry& geometry, const std::optional<MapGeoreference>& georeference,
+                     std::unique_ptr<Buffers> buffers)
+    : dir_(std::move(dir)),
+      tiles_dir_((dir_ / "tiles").string()),
+      geometry_(geometry),
+      georeference_(georeference),
+      buffers_(std::move(buffers)) {}
 
 TileStore::~TileStore() = default;
 
-core::InitResult<std::unique_ptr<TileStore>> TileStore::open(const std::filesystem::path& dir, const GridGeometry& geometry) {
+core::InitResult<std::unique_ptr<TileStore>> TileStore::open(const std::filesystem::path& dir, const GridGeometry& geometry,
+                                                           const std::optional<GeodeticAnchor>& anchor) {
   if (!(geometry.resolution_m > 0.0) || !std::isfinite(geometry.resolution_m)) {
     return core::InitError{core::ErrorCode::config_error, "tile store " + dir.string() + ": resolution must be a positive number"};
+  }
+  std::optional<MapGeoreference> georeference;
+  if (anchor) {
+    auto g = georeference_of(*anchor);
+    if (!g.ok()) return core::InitError{core::ErrorCode::config_error, "tile store " + dir.string() + ": " + g.error().message};
+    georeference = g.value();
   }
   std::error_code ec;
   std::filesystem::create_directories(dir / "tiles", ec);
   if (ec) return core::InitError{core::ErrorCode::io_error, "tile store " + dir.string() + ": cannot create: " + ec.message()};
 
   const std::filesystem::path manifest = dir / "map.txt";
-  const std::string expected = manifest_text(geometry);
+  const std::string expected = manifest_text(geometry, georeference);
   if (std::filesystem::exists(manifest)) {
     std::ifstream in(manifest);
     std::stringstream text;
@@ -159,7 +187,7 @@ core::InitResult<std::unique_ptr<TileStore>> TileStore::open(const std::filesyst
     if (!in) return core::InitError{core::ErrorCode::io_error, "tile store " + manifest.string() + ": cannot read"};
     if (text.str() != expected) {
       return core::InitError{core::ErrorCode::config_error,
-                             "tile store " + manifest.string() + ": written for another map geometry (\n" + text.str() +
+                             "tile store " + manifest.string() + ": written for another map geometry or anchor (\n" + text.str() +
                                  ") than configured (\n" + expected + "); use another map directory"};
     }
   } else {
@@ -194,7 +222,7 @@ core::InitResult<std::unique_ptr<TileStore>> TileStore::open(const std::filesyst
                                                           std::span(reinterpret_cast<std::uint8_t*>(scratch.get()), sizeof(Tile)));
     if (!s.ok()) return core::InitError{core::ErrorCode::io_error, "tile store " + dir.string() + ": zstd: " + s.what()};
   }
-  return std::unique_ptr<TileStore>(new TileStore(dir, geometry, std::move(buffers)));
+  return std::unique_ptr<TileStore>(new TileStore(dir, geometry, georeference, std::move(buffers)));
 }
 
 core::InitResult<std::unique_ptr<TileStore>> TileStore::open_existing(const std::filesystem::path& dir) {
@@ -203,14 +231,29 @@ core::InitResult<std::unique_ptr<TileStore>> TileStore::open_existing(const std:
   if (!in) return core::InitError{core::ErrorCode::not_found, "tile store " + manifest.string() + ": cannot open (not a map directory?)"};
   std::string line;
   GridGeometry geometry{0.0};
+  std::optional<GeodeticAnchor> anchor;
   while (std::getline(in, line)) {
     double value = 0.0;
     if (std::sscanf(line.c_str(), "resolution_m %lf", &value) == 1) geometry.resolution_m = value;
+    if (line.rfind("anchor", 0) == 0) {
+      GeodeticAnchor a;
+      int consumed = 0;
+      if (std::sscanf(line.c_str(), "anchor lat_deg %lf lon_deg %lf height_m %lf%n", &a.latitude_deg, &a.longitude_deg, &a.height_m,
+                      &consumed) != 3 ||
+          static_cast<std::size_t>(consumed) != line.size()) {
+        return core::InitError{core::ErrorCode::corrupt_data, "tile store " + manifest.string() + ": malformed anchor line '" + line +
+                                                                   "' (expected 'anchor lat_deg <deg> lon_deg <deg> height_m <m>')"};
+      }
+      if (auto g = georeference_of(a); !g.ok()) {
+        return core::InitError{core::ErrorCode::corrupt_data, "tile store " + manifest.string() + ": " + g.error().message};
+      }
+      anchor = a;
+    }
   }
   if (!(geometry.resolution_m > 0.0)) {
     return core::InitError{core::ErrorCode::corrupt_data, "tile store " + manifest.string() + ": no valid resolution_m line"};
   }
-  return open(dir, geometry);  // which also checks the rest of map.txt against this geometry
+  return open(dir, geometry, anchor);  // which also checks the rest of map.txt (the UTM line too) against these
 }
 
 void TileStore::format_path(TileKey key, const char* suffix, char* out, std::size_t capacity) const {

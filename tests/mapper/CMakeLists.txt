@@ -3,3 +3,4 @@ strata_add_test(mapper_grid_test SOURCES grid_geometry_test.cpp ray_traversal_te
 strata_add_test(mapper_tiles_test SOURCES tile_store_test.cpp tile_pool_test.cpp tile_map_test.cpp ortho_test.cpp map_export_test.cpp
                 DEPS strata::mapper PORTABLE)
 strata_add_benchmark(bench_mapper SOURCES bench_mapper.cpp DEPS strata::mapper strata::sim)
+include(export_tests.cmake)

@@ -6,17 +6,20 @@
 // a file that fails any check is reported, counted, renamed to *.damaged (kept for inspection, not
 // overwritten) and the tile starts empty: garbage is never loaded.
 //
-// The map directory also holds map.txt, the geometry the tiles were written with; opening a directory
-// written with another resolution is an error, not a silent mix. write() and read() run on the tile
+// The map directory also holds map.txt, the geometry the tiles were written with and, optionally, the
+// geodetic anchor of the map frame (with the UTM zone it implies); opening a directory written with
+// another resolution or anchor is an error, not a silent mix. A map without an anchor is local-only. write() and read() run on the tile
 // I/O task, never on a sensor's: they block on the disk. They allocate nothing after open().
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "strata/core/ring_buffer.hpp"
 #include "strata/core/status.hpp"
+#include "strata/mapper/geodetic_anchor.hpp"
 #include "strata/mapper/grid_geometry.hpp"
 #include "strata/mapper/tile.hpp"
 
@@ -54,10 +57,11 @@ enum class TileLoad : std::uint8_t { loaded, absent, damaged };
 class TileStore {
  public:
   // Creates dir (and dir/tiles) with its map.txt, or opens an existing one whose map.txt must match
-  // geometry. Leftover *.tmp files from an interrupted write are removed (their tile's last complete
-  // version is still in place).
-  static core::InitResult<std::unique_ptr<TileStore>> open(const std::filesystem::path& dir, const GridGeometry& geometry);
-  // Opens a map directory with the geometry its map.txt records (exports, inspection).
+  // geometry and anchor (both present with the same values, or both absent). Leftover *.tmp files from
+  // an interrupted write are removed (their tile's last complete version is still in place).
+  static core::InitResult<std::unique_ptr<TileStore>> open(const std::filesystem::path& dir, const GridGeometry& geometry,
+                                                           const std::optional<GeodeticAnchor>& anchor = std::nullopt);
+  // Opens a map directory with the geometry and anchor its map.txt records (exports, inspection).
   static core::InitResult<std::unique_ptr<TileStore>> open_existing(const std::filesystem::path& dir);
   ~TileStore();
   TileStore(const TileStore&) = delete;
@@ -78,11 +82,14 @@ class TileStore {
   std::string describe(const TileStoreEvent& event) const;
   const std::filesystem::path& directory() const { return dir_; }
   const GridGeometry& geometry() const { return geometry_; }
+  // Empty for a local-only map.
+  const std::optional<MapGeoreference>& georeference() const { return georeference_; }
   std::filesystem::path tile_path(TileKey key) const;
 
  private:
   struct Buffers;
-  TileStore(std::filesystem::path dir, const GridGeometry& geometry, std::unique_ptr<Buffers> buffers);
+  TileStore(std::filesystem::path dir, const GridGeometry& geometry, const std::optional<MapGeoreference>& georeference,
+            std::unique_ptr<Buffers> buffers);
   void report(TileStoreEventKind kind, TileKey key, int sys_errno);
   void format_path(TileKey key, const char* suffix, char* out, std::size_t capacity) const;
   TileLoad damaged(TileKey key, TileStoreEventKind kind, const char* path, Tile& tile);
@@ -90,6 +97,7 @@ class TileStore {
   std::filesystem::path dir_;
   std::string tiles_dir_;  // dir/tiles, formatted once
   GridGeometry geometry_;
+  std::optional<MapGeoreference> georeference_;
   std::unique_ptr<Buffers> buffers_;
   TileStoreCounters counters_;
   core::RingBuffer<TileStoreEvent, 32> events_;
