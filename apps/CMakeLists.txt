@@ -22,6 +22,7 @@ strata_add_module(apps
   SOURCES
     src/config.cpp
     src/daemon.cpp
+    src/device_io.cpp
     src/device_registry.cpp
     src/devices/bmi055_device.cpp
     src/devices/d435i_device.cpp
@@ -34,6 +35,7 @@ strata_add_module(apps
     src/record_messages.cpp
     src/record_slots.cpp
     src/recorder.cpp
+    src/replay_session.cpp
     src/progress_bar.cpp
     src/run_summary_json.cpp
     src/sd_notify.cpp
@@ -45,7 +47,7 @@ target_link_libraries(stratad PRIVATE strata::apps)
 
 add_executable(strata strata/main.cpp strata/commands.cpp strata/cmd_version.cpp strata/cmd_config.cpp
                       strata/cmd_run.cpp strata/cmd_devsim.cpp strata/cmd_probe.cpp strata/cmd_eval.cpp
-                      strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_info.cpp strata/cmd_export.cpp)
+                      strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_replay.cpp strata/cmd_info.cpp strata/cmd_export.cpp)
 target_link_libraries(strata PRIVATE strata::apps strata::estimator strata::mapper)
 
 install(TARGETS stratad strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

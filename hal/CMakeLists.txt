@@ -7,6 +7,7 @@ pkg_check_modules(HIDAPI REQUIRED IMPORTED_TARGET hidapi-libusb)
 set(STRATA_HAL_SOURCES src/video_format.cpp)
 include(src/linux/sources.cmake)
 include(src/soft/sources.cmake)
+include(src/io_log/sources.cmake)
 
 strata_add_module(hal
   SOURCES ${STRATA_HAL_SOURCES}

@@ -26,6 +26,9 @@ native_packages=(
   libgpiod-dev libusb-1.0-0-dev libhidapi-dev
   libeigen3-dev libgeographiclib-dev  # estimator: fixed-size linear algebra, ENU/UTM/WGS84
   libzstd-dev liblz4-dev           # MCAP chunk compression
+  libisal-dev                      # fast CRC-32 of MCAP chunks (optional at build time)
+  libgdal-dev libsqlite3-dev       # map exports: GeoTIFF/COG and PNG web tiles (GDAL), MBTiles (SQLite)
+  gdal-bin python3-gdal            # tests: gdalinfo and the COG validator check every GeoTIFF export
 )
 cross_packages=(
   crossbuild-essential-arm64 qemu-user

@@ -101,7 +101,7 @@ core::InitResult<bool> ConfigReader::bool_or(const YAML::Node& map, const std::s
 namespace {
 
 core::InitStatus read_run(const ConfigReader& r, const YAML::Node& node, RunConfig& out) {
-  STRATA_CHECK(r.only_keys(node, {"duration_s", "pace", "seed"}));
+  STRATA_CHECK(r.only_keys(node, {"duration_s", "pace", "speed", "seed"}));
   STRATA_TRY(duration_s, r.number_or(node, "duration_s", 0.0, 0.0, 1e7));
   STRATA_TRY(pace, r.string_or(node, "pace", "fast"));
   STRATA_TRY(seed, r.integer_or(node, "seed", 1, 0, INT64_MAX));
@@ -109,6 +109,8 @@ core::InitStatus read_run(const ConfigReader& r, const YAML::Node& node, RunConf
   out.duration = core::Duration::from_seconds(duration_s);
   out.pace = pace == "fast" ? Pace::fast : Pace::realtime;
   out.seed = static_cast<std::uint64_t>(seed);
+  STRATA_TRY(speed, r.number_or(node, "speed", 1.0, 0.01, 1000.0));
+  out.speed = speed;
   return core::Ok{};
 }
 
@@ -133,7 +135,7 @@ core::InitStatus read_scheduler(const ConfigReader& r, const YAML::Node& node, S
 core::InitStatus read_record(const ConfigReader& r, const YAML::Node& node, const std::filesystem::path& output_dir,
                              RecordConfig& out) {
   if (!node) return core::Ok{};
-  STRATA_CHECK(r.only_keys(node, {"path", "compression", "chunk_bytes"}));
+  STRATA_CHECK(r.only_keys(node, {"path", "compression", "chunk_bytes", "device_io"}));
   STRATA_TRY(path, r.string_or(node, "path", ""));
   if (path.empty()) return r.error(node, "path", "missing (the MCAP log to write, relative to output_dir or absolute)");
   STRATA_TRY(compression, r.string_or(node, "compression", "zstd"));
@@ -147,6 +149,21 @@ core::InitStatus read_record(const ConfigReader& r, const YAML::Node& node, cons
   out.path = p.is_absolute() ? p : output_dir / p;
   out.compression = *c;
   out.chunk_bytes = static_cast<std::size_t>(chunk_bytes);
+  STRATA_TRY(device_io, r.bool_or(node, "device_io", true));
+  out.device_io = device_io;
+  return core::Ok{};
+}
+
+core::InitStatus read_replay(const ConfigReader& r, const YAML::Node& node, Backend backend, ReplayConfig& out) {
+  if (backend != Backend::replay) {
+    if (node) return r.error(node, "", "only with backend: replay");
+    return core::Ok{};
+  }
+  if (!node || !node.IsMap()) return r.error(node, "", "missing (backend: replay needs replay: {log: FILE.mcap})");
+  STRATA_CHECK(r.only_keys(node, {"log"}));
+  STRATA_TRY(log, r.string_or(node, "log", ""));
+  if (log.empty()) return r.error(node, "log", "missing (the MCAP log whose device channels are replayed)");
+  out.log = log;
   return core::Ok{};
 }
 
@@ -177,6 +194,15 @@ core::InitStatus read_devices(const std::filesystem::path& source, const YAML::N
 
 }  // namespace
 
+const char* to_string(Backend backend) {
+  switch (backend) {
+    case Backend::sim: return "sim";
+    case Backend::linux_os: return "linux";
+    case Backend::replay: return "replay";
+  }
+  return "unknown";
+}
+
 core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const std::filesystem::path& source) {
   YAML::Node loaded;
   try {
@@ -191,7 +217,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
   const ConfigReader r(source, "");
   if (!root || root.IsNull()) return InitError{ErrorCode::config_error, "config " + source.string() + ": file is empty"};
   try {
-    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record"}));
+    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record", "replay"}));
     DaemonConfig config;
     config.source = source;
     STRATA_TRY(backend, r.string_or(root, "backend", "sim"));
@@ -199,8 +225,10 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
       config.backend = Backend::sim;
     } else if (backend == "linux") {
       config.backend = Backend::linux_os;
+    } else if (backend == "replay") {
+      config.backend = Backend::replay;
     } else {
-      return r.error(root["backend"], "backend", "must be 'sim' or 'linux', got '" + backend + "'");
+      return r.error(root["backend"], "backend", "must be 'sim', 'linux' or 'replay', got '" + backend + "'");
     }
     STRATA_TRY(output_dir, r.string_or(root, "output_dir", ""));
     if (output_dir.empty()) return r.error(root, "output_dir", "missing (where health and outputs are written)");
@@ -212,6 +240,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
       return r.error(root["record"], "record", "expected a mapping with at least 'path' (e.g. record: {path: run.mcap})");
     }
     STRATA_CHECK(read_record(ConfigReader(source, "record"), root["record"], config.output_dir, config.record));
+    STRATA_CHECK(read_replay(ConfigReader(source, "replay"), root["replay"], config.backend, config.replay));
     STRATA_CHECK(read_devices(source, root["devices"], config.devices));
     return config;
   } catch (const YAML::Exception& e) {

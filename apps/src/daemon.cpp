@@ -12,6 +12,7 @@
 #include "strata/apps/device_runtime.hpp"
 #include "strata/apps/health_task.hpp"
 #include "strata/apps/recorder.hpp"
+#include "strata/apps/replay_session.hpp"
 #include "strata/apps/run_summary_json.hpp"
 #include "strata/apps/sd_notify.hpp"
 #include "strata/core/alloc_guard.hpp"
@@ -56,13 +57,14 @@ struct Daemon::Impl {
   SystemdNotifier notifier;
   std::unique_ptr<HealthTask> health;
   std::unique_ptr<Recorder> recorder;  // with `record:` only
+  std::unique_ptr<ReplaySession> replay;  // backend: replay only
   int health_fd = -1;
 
   ~Impl() {
     if (health_fd >= 0) ::close(health_fd);
   }
   const core::Clock& clock() const {
-    return config.backend == Backend::sim ? static_cast<const core::Clock&>(sim_clock) : linux_clock;
+    return simulated_time(config.backend) ? static_cast<const core::Clock&>(sim_clock) : linux_clock;
   }
   core::InitStatus init();
   void run_sim(const std::atomic<bool>& stop, const ProgressFn& progress);
@@ -80,7 +82,13 @@ core::InitStatus Daemon::Impl::init() {
   health_fd = ::open(health_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (health_fd < 0) return core::os_error("health log " + health_path.string(), "open", errno);
 
-  if (config.backend == Backend::sim) {
+  if (config.backend == Backend::replay) {
+    // The replay's clock starts where the recording's did, so the tasks run on the same schedule.
+    STRATA_TRY(session, ReplaySession::open(config.replay.log, sim_clock));
+    replay = std::move(session);
+    sim_clock.advance_to(replay->clock_start());
+  }
+  if (simulated_time(config.backend)) {
     sim = std::make_unique<rtos_sim::SimExecutive>(sim_clock, config.run.seed);
     executive = sim.get();
   } else {
@@ -90,11 +98,15 @@ core::InitStatus Daemon::Impl::init() {
   }
 
   if (config.record.enabled()) recorder = std::make_unique<Recorder>(config.record);
-  const DeviceContext context{config.backend, &clock(), config.run.seed, config.source, recorder.get()};
+  const DeviceContext context{config.backend, &clock(), config.run.seed, config.source, recorder.get(), replay.get()};
   for (const DeviceConfig& d : config.devices) {
     STRATA_TRY(device, make_device(d, context));
     STRATA_CHECK(device->register_tasks(*executive));
     devices.push_back(std::move(device));
+  }
+  if (replay) {
+    // Without a duration the replay runs to the end of the log.
+    if (config.run.duration.ns == 0) config.run.duration = Duration{replay->log_end().ns - sim_clock.now().ns + 1};
   }
 
   // The watchdog is fed on every health run, so the task runs at least twice per watchdog interval.
@@ -135,7 +147,8 @@ void Daemon::Impl::run_sim(const std::atomic<bool>& stop, const ProgressFn& prog
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
       const std::int64_t wall_elapsed = now.tv_sec * 1'000'000'000LL + now.tv_nsec - wall_start_ns;
-      if (sim->elapsed().ns > wall_elapsed) sleep_for(Duration{sim->elapsed().ns - wall_elapsed});
+      const auto due_ns = static_cast<std::int64_t>(static_cast<double>(sim->elapsed().ns) / config.run.speed);
+      if (due_ns > wall_elapsed) sleep_for(Duration{due_ns - wall_elapsed});
     }
     if (progress) progress(duration.ns > 0 ? sim->elapsed().to_seconds() / duration.to_seconds() : -1.0);
   }
@@ -193,8 +206,29 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
     const core::InitStatus closed = d.recorder->finish();
     const RecordTotals t = d.recorder->totals();
     summary.record = RecordSummary{true, d.config.record.path.string(), t.messages, t.drops, t.write_errors, t.chunks,
-                                   t.bytes, closed.ok()};
+                                   t.bytes, closed.ok(), {}};
+    for (const auto& stream : d.recorder->streams()) {
+      if (stream->drops() > 0) summary.record.stream_drops.emplace_back(std::string(stream->name()), stream->drops());
+    }
     if (!closed.ok()) summary.warnings.push_back(closed.error().message);
+  }
+  if (d.replay) {
+    ReplaySummary& r = summary.replay;
+    r.enabled = true;
+    for (const auto& channel : d.replay->channels()) {
+      const hal::io_log::ReplayCounters& c = channel->counters();
+      r.data_events += c.data_events;
+      r.transactions += c.transactions;
+      r.divergences += c.divergences;
+      r.log_exhausted += c.log_exhausted;
+      r.refused += channel->overflows();
+    }
+    r.undecodable = d.replay->feed().counters().undecodable;
+    r.refused += d.replay->feed().counters().refused;
+    if (r.divergences > 0) {
+      summary.warnings.push_back("replay: " + std::to_string(r.divergences) +
+                                 " driver calls differed from the log (the drivers or their configuration changed?)");
+    }
   }
   // The summary records the devices as they ran; then they are put in a safe state.
   const core::InitStatus written = write_run_summary(d.config, *d.executive, d.devices, summary);

@@ -20,7 +20,7 @@ core::InitResult<RecordStream*> Recorder::add_stream(std::string name, std::size
   return streams_.back().get();
 }
 
-core::InitResult<std::uint16_t> Recorder::add_channel(std::string topic, std::string_view type_name) {
+core::InitResult<std::uint16_t> Recorder::add_channel(std::string topic, std::string_view type_name, Metadata metadata) {
   for (const Channel& c : channels_) {
     if (c.topic == topic) {
       return core::InitError{core::ErrorCode::invalid_argument, "record: topic " + topic + " is used twice"};
@@ -29,7 +29,7 @@ core::InitResult<std::uint16_t> Recorder::add_channel(std::string topic, std::st
   if (channels_.size() == kMaxChannels) {
     return core::InitError{core::ErrorCode::capacity_exceeded, "record: more than 256 channels"};
   }
-  channels_.push_back(Channel{std::move(topic), type_name, 0});
+  channels_.push_back(Channel{std::move(topic), type_name, std::move(metadata), 0});
   return static_cast<std::uint16_t>(channels_.size() - 1);
 }
 
@@ -62,7 +62,9 @@ core::InitStatus Recorder::open() {
       schemas.emplace_back(c.type_name, id);
       schema_id = id;
     }
-    STRATA_TRY(channel_id, core::ros2::add_channel(*writer_, schema_id, c.topic));
+    std::vector<core::mcap::McapWriter::MetadataEntry> extra;
+    for (const auto& [key, value] : c.metadata) extra.emplace_back(key, value);
+    STRATA_TRY(channel_id, core::ros2::add_channel(*writer_, schema_id, c.topic, extra));
     c.writer_id = channel_id;
   }
   return core::Ok{};

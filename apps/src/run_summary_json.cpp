@@ -35,7 +35,7 @@ core::InitStatus write_run_summary(const DaemonConfig& config, const rtos_sim::E
   std::ostringstream j;
   j.precision(9);
   j << "{\n  \"config\": " << json_quote(config.source.string()) << ",\n"
-    << "  \"backend\": \"" << (config.backend == Backend::sim ? "sim" : "linux") << "\",\n"
+    << "  \"backend\": \"" << to_string(config.backend) << "\",\n"
     << "  \"seed\": " << config.run.seed << ",\n"
     << "  \"ran_for_s\": " << summary.ran_for.to_seconds() << ",\n"
     << "  \"allocations_after_startup\": " << summary.allocations_after_startup << ",\n"
@@ -66,7 +66,18 @@ core::InitStatus write_run_summary(const DaemonConfig& config, const rtos_sim::E
   if (r.enabled) {
     j << ",\n  \"record\": {\"path\": " << json_quote(r.path) << ", \"messages\": " << r.messages
       << ", \"drops\": " << r.drops << ", \"write_errors\": " << r.write_errors << ", \"chunks\": " << r.chunks
-      << ", \"bytes\": " << r.bytes << ", \"closed\": " << (r.closed ? "true" : "false") << "}";
+      << ", \"bytes\": " << r.bytes << ", \"closed\": " << (r.closed ? "true" : "false") << ", \"stream_drops\": {";
+    for (std::size_t i = 0; i < r.stream_drops.size(); ++i) {
+      j << (i ? ", " : "") << json_quote(r.stream_drops[i].first) << ": " << r.stream_drops[i].second;
+    }
+    j << "}}";
+  }
+  const ReplaySummary& p = summary.replay;
+  if (p.enabled) {
+    j << ",\n  \"replay\": {\"log\": " << json_quote(config.replay.log.string()) << ", \"data_events\": " << p.data_events
+      << ", \"transactions\": " << p.transactions << ", \"divergences\": " << p.divergences
+      << ", \"log_exhausted\": " << p.log_exhausted << ", \"undecodable\": " << p.undecodable
+      << ", \"refused\": " << p.refused << "}";
   }
   j << "\n}\n";
 

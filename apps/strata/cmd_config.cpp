@@ -19,7 +19,7 @@ int cmd_config(int argc, char** argv) {
   }
   const apps::DaemonConfig& c = config.value();
   std::printf("%s: ok\n  backend: %s\n  output_dir: %s\n  duration: %s\n", argv[1],
-              c.backend == apps::Backend::sim ? "sim" : "linux", c.output_dir.c_str(),
+              apps::to_string(c.backend), c.output_dir.c_str(),
               c.run.duration.ns == 0 ? "until stopped" : (std::to_string(c.run.duration.to_seconds()) + " s").c_str());
   for (const apps::DeviceConfig& d : c.devices) std::printf("  device %s (%s)\n", d.name.c_str(), d.kind.c_str());
   return 0;

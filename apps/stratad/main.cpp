@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     return daemon.error().code == strata::core::ErrorCode::config_error ? 2 : 1;
   }
   std::fprintf(stderr, "stratad: started (%s backend), writing to %s\n",
-               config.value().backend == strata::apps::Backend::sim ? "sim" : "linux",
+               strata::apps::to_string(config.value().backend),
                config.value().output_dir.c_str());
   const auto summary = daemon.value()->run(g_stop);
   if (!summary.ok()) {

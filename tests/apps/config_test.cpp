@@ -52,10 +52,10 @@ TEST(Config, ErrorsNameFileKeyAndLine) {
   EXPECT_EQ(error_of("output_dir: o\nhealth:\n  period_ms: fast\n"),
             "config test.yaml: health.period_ms: expected a whole number, got 'fast' (line 3)");
   EXPECT_EQ(error_of("output_dir: o\nbackend: cuda\n"),
-            "config test.yaml: backend: must be 'sim' or 'linux', got 'cuda' (line 2)");
+            "config test.yaml: backend: must be 'sim', 'linux' or 'replay', got 'cuda' (line 2)");
   EXPECT_EQ(error_of("output_dir: o\nhelth: {}\n"),
             "config test.yaml: helth: unknown key (known here: backend, output_dir, run, health, scheduler, "
-            "devices, record) (line 2)");
+            "devices, record, replay) (line 2)");
   EXPECT_EQ(error_of("output_dir: o\nrun:\n  duration_s: -3\n"),
             "config test.yaml: run.duration_s: must be between 0 and 1e+07, got -3 (line 3)");
   EXPECT_EQ(error_of("backend: sim\n"), "config test.yaml: output_dir: missing (where health and outputs are written) (line 1)");

@@ -41,7 +41,7 @@ TEST(RecordConfig, AbsolutePathAndDefaults) {
 
 TEST(RecordConfig, EveryBadKeyNamesFileKeyAndLine) {
   EXPECT_EQ(error_of("output_dir: o\nrecord:\n  path: a.mcap\n  compresion: zstd\n"),
-            "config rec.yaml: record.compresion: unknown key (known here: path, compression, chunk_bytes) (line 4)");
+            "config rec.yaml: record.compresion: unknown key (known here: path, compression, chunk_bytes, device_io) (line 4)");
   EXPECT_EQ(error_of("output_dir: o\nrecord:\n  compression: zstd\n"),
             "config rec.yaml: record.path: missing (the MCAP log to write, relative to output_dir or absolute) (line 3)");
   EXPECT_EQ(error_of("output_dir: o\nrecord: {path: a.mcap, compression: gzip}\n"),
@@ -57,7 +57,7 @@ TEST(RecordConfig, EveryBadKeyNamesFileKeyAndLine) {
             "config rec.yaml: record: expected a mapping with at least 'path' (e.g. record: {path: run.mcap}) (line 2)");
   EXPECT_EQ(error_of("output_dir: o\nrecrd: {path: a.mcap}\n"),
             "config rec.yaml: recrd: unknown key (known here: backend, output_dir, run, health, scheduler, devices, "
-            "record) (line 2)");
+            "record, replay) (line 2)");
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ TEST(RecordInfo, GoodLogListsEveryChannelWithRatesAndNoDamage) {
   EXPECT_TRUE(info.indexed);
   EXPECT_TRUE(info.damage.empty());
   EXPECT_EQ(info.messages, log.messages);
-  EXPECT_EQ(info.channels.size(), 9u);
+  EXPECT_EQ(info.channels.size(), 19u);  // 9 decoded channels and 10 device channels
   std::map<std::string, const LogChannelInfo*> by_topic;
   for (const LogChannelInfo& c : info.channels) by_topic[c.topic] = &c;
   ASSERT_TRUE(by_topic.count("/imu0/imu"));

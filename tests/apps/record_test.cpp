@@ -262,7 +262,14 @@ TEST(RecordDaemon, EverySampleOfEveryDeviceIsInTheLogWithoutAllocation) {
       {"/depth0/image", "sensor_msgs/msg/Image"},        {"/depth0/camera_info", "sensor_msgs/msg/CameraInfo"},
       {"/cam0/image", "sensor_msgs/msg/Image"},          {"/cam0/camera_info", "sensor_msgs/msg/CameraInfo"},
       {"/cam0/attitude", "geometry_msgs/msg/PoseStamped"}};
-  EXPECT_EQ(d.schemas, expected_schemas);
+  // With record.device_io on (the default) each device interface has its device channel too.
+  std::map<std::string, std::string> decoded_schemas, io_schemas;
+  for (const auto& [topic, schema] : d.schemas) {
+    (topic.find("/io/") == std::string::npos ? decoded_schemas : io_schemas)[topic] = schema;
+  }
+  EXPECT_EQ(decoded_schemas, expected_schemas);
+  EXPECT_EQ(io_schemas.size(), 10u);
+  for (const auto& [topic, schema] : io_schemas) EXPECT_EQ(schema, "strata_msgs/msg/DeviceIo") << topic;
   std::uint64_t total = 0;
   for (const auto& [topic, n] : d.counts) total += n;
   EXPECT_EQ(total, summary.record.messages);

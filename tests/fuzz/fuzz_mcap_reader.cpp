@@ -42,6 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     decode_as<ros2::CameraInfo>(m.data, scratch);
     decode_as<ros2::NavSatFix>(m.data, scratch);
     decode_as<ros2::Odometry>(m.data, scratch);
+    decode_as<ros2::DeviceIo>(m.data, scratch);
   }
   // A second pass from the middle of the time span, on the first channel only.
   if (!reader.channels().empty()) {

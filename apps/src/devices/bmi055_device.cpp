@@ -2,6 +2,7 @@
 
 #include <atomic>
 
+#include "strata/apps/device_io.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/drivers/bmi055/driver.hpp"
@@ -128,6 +129,24 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> with_recording(std::unique_ptr<
   return std::unique_ptr<DeviceRuntime>(std::move(device));
 }
 
+// Register traffic: at 1 kHz polling each die costs a status read and a FIFO burst (up to 600 bytes on
+// the gyroscope) per period, 20 of each per 20 ms recorder period; edges are fewer.
+constexpr IoBudget kBusIo{256, 1024};
+constexpr IoBudget kEdgeIo{128, 128};
+
+// With device traffic recorded: every interface behind its tap.
+core::InitStatus tap_hardware(DeviceIo& io, Hardware& hw, std::uint8_t read_flag) {
+  STRATA_TRY(accel, io.tap(std::move(hw.accel), read_flag, "accel", kBusIo));
+  STRATA_TRY(gyro, io.tap(std::move(hw.gyro), read_flag, "gyro", kBusIo));
+  STRATA_TRY(drdy, io.tap(std::move(hw.drdy), "int1", kEdgeIo));
+  STRATA_TRY(gyro_drdy, io.tap(std::move(hw.gyro_drdy), "int3", kEdgeIo));
+  hw.accel = std::move(accel);
+  hw.gyro = std::move(gyro);
+  hw.drdy = std::move(drdy);
+  hw.gyro_drdy = std::move(gyro_drdy);
+  return core::Ok{};
+}
+
 core::InitError named(const DeviceConfig& config, const core::InitError& e) {
   return core::InitError{e.code, "bmi055 " + config.name + ": " + e.message};
 }
@@ -171,6 +190,28 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
   const auto gyro_addr = static_cast<std::uint8_t>(gyro_address);
 
   Hardware hw;
+  DeviceIo io(config, context);
+  const std::uint8_t read_flag = spi ? 0x80 : 0x00;
+  const auto make = [&](Hardware parts) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
+    STRATA_CHECK(tap_hardware(io, parts, read_flag));
+    return with_recording(std::make_unique<Bmi055Device>(config.name, std::move(parts), *context.clock, period), context);
+  };
+  if (io.replaying()) {
+    // The lines the recording had: the log has their channels only if they were configured.
+    STRATA_TRY(accel, io.replay_bus("accel", read_flag));
+    STRATA_TRY(gyro, io.replay_bus("gyro", read_flag));
+    hw.accel = std::move(accel);
+    hw.gyro = std::move(gyro);
+    if (io.logged("int1")) {
+      STRATA_TRY(drdy, io.replay_gpio("int1"));
+      hw.drdy = std::move(drdy);
+    }
+    if (io.logged("int3")) {
+      STRATA_TRY(gyro_drdy, io.replay_gpio("int3"));
+      hw.gyro_drdy = std::move(gyro_drdy);
+    }
+    return make(std::move(hw));
+  }
   if (context.backend == Backend::sim) {
     sim::Bmi055EmulatorConfig emulator_config;
     emulator_config.seed = context.seed;
@@ -192,7 +233,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
     hw.gyro_drdy = std::make_unique<hal::soft::SoftGpioLine>(
         gyro_drdy_chip.empty() ? "sim:" + config.name + ".int3" : gyro_drdy_chip, clock, hw.emulator->gyro_int3(),
         hal::GpioEdgeKind::rising);
-    return with_recording(std::make_unique<Bmi055Device>(config.name, std::move(hw), *context.clock, period), context);
+    return make(std::move(hw));
   }
 
   if (accel_path.empty())
@@ -227,7 +268,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
     if (!line.ok()) return line.error();
     hw.gyro_drdy = std::move(line).value();
   }
-  return with_recording(std::make_unique<Bmi055Device>(config.name, std::move(hw), *context.clock, period), context);
+  return make(std::move(hw));
 }
 
 }  // namespace strata::apps

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "strata/apps/device_io.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/core/buffer_pool.hpp"
@@ -235,8 +236,17 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
   auto pool = std::make_unique<core::BufferPool>();
   STRATA_CHECK(pool->init(kDepthBuffers, depth_config.frame_bytes(), ("d435i depth " + config.name).c_str()));
 
+  // HID reports are 32 bytes at up to 650 a second; a bulk IN payload is one whole depth frame.
+  constexpr IoBudget kHidIo{128, 256};
+  const IoBudget usb_io{64, 2048, 4, depth_config.frame_bytes() + 1024};
+  DeviceIo io(config, context);
   Parts parts;
-  if (context.backend == Backend::sim) {
+  if (io.replaying()) {
+    STRATA_TRY(hid, io.replay_hid("hid"));
+    STRATA_TRY(usb, io.replay_usb("usb"));
+    parts.hid = std::move(hid);
+    parts.usb = std::move(usb);
+  } else if (context.backend == Backend::sim) {
     sim::D435iEmulatorConfig emulator_config;
     emulator_config.width = depth_config.width;
     emulator_config.height = depth_config.height;
@@ -255,6 +265,10 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
     parts.usb = std::move(usb).value();
     parts.hwm_wait = sleep_ms;
   }
+  STRATA_TRY(hid, io.tap(std::move(parts.hid), "hid", kHidIo));
+  STRATA_TRY(usb, io.tap(std::move(parts.usb), "usb", usb_io));
+  parts.hid = std::move(hid);
+  parts.usb = std::move(usb);
   auto device = std::make_unique<D435iDevice>(config.name, std::move(parts), std::move(pool), *context.clock, imu_config,
                                               depth_config);
   if (context.recorder) STRATA_CHECK(device->attach_recorder(*context.recorder));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 
+#include "strata/apps/device_io.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/core/buffer_pool.hpp"
@@ -234,11 +235,24 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
   auto pool = std::make_unique<core::BufferPool>();
   STRATA_CHECK(pool->init(kFrameBuffers, format.frame_bytes(), ("gimbal camera " + config.name).c_str()));
 
-  const auto with_recording = [&context](std::unique_ptr<GimbalDevice> device)
-      -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
+  // CAN: Status is a few frames at 50 Hz; a camera frame is one whole image.
+  constexpr IoBudget kCanIo{128, 128};
+  const IoBudget video_io{4, format.frame_bytes() + 1024};
+  DeviceIo io(config, context);
+  const auto make = [&](SimParts parts, std::unique_ptr<hal::CanBus> can,
+                        std::unique_ptr<hal::VideoSource> video) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
+    STRATA_TRY(tapped_can, io.tap(std::move(can), "can", kCanIo));
+    STRATA_TRY(tapped_video, io.tap(std::move(video), "video", video_io));
+    auto device = std::make_unique<GimbalDevice>(config.name, std::move(parts), std::move(tapped_can),
+                                                 std::move(tapped_video), std::move(pool), *context.clock, driver_config);
     if (context.recorder) STRATA_CHECK(device->attach_recorder(*context.recorder));
     return std::unique_ptr<DeviceRuntime>(std::move(device));
   };
+  if (io.replaying()) {
+    STRATA_TRY(can, io.replay_can("can"));
+    STRATA_TRY(video, io.replay_video("video", format));
+    return make(SimParts{}, std::move(can), std::move(video));
+  }
   if (context.backend == Backend::sim) {
     SimParts parts;
     sim::GimbalEmulatorConfig gimbal_config;
@@ -250,17 +264,13 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
     STRATA_CHECK(bus->attach(*parts.gimbal));
     auto camera = std::make_unique<hal::soft::SoftVideoSource>("sim:" + video_path, *context.clock, *parts.camera,
                                                                kSimCameraLatency);
-    return with_recording(std::make_unique<GimbalDevice>(config.name, std::move(parts), std::move(bus),
-                                                         std::move(camera), std::move(pool), *context.clock,
-                                                         driver_config));
+    return make(std::move(parts), std::move(bus), std::move(camera));
   }
   auto bus = hal::linux_backend::open_can(hal::CanConfig{can_name});
   if (!bus.ok()) return core::InitError{bus.error().code, "gimbal " + config.name + ": " + bus.error().message};
   auto camera = hal::linux_backend::open_video(hal::VideoConfig{video_path, format});
   if (!camera.ok()) return core::InitError{camera.error().code, "gimbal " + config.name + ": " + camera.error().message};
-  return with_recording(std::make_unique<GimbalDevice>(config.name, SimParts{}, std::move(bus).value(),
-                                                       std::move(camera).value(), std::move(pool), *context.clock,
-                                                       driver_config));
+  return make(SimParts{}, std::move(bus).value(), std::move(camera).value());
 }
 
 }  // namespace strata::apps

@@ -2,6 +2,7 @@
 
 #include <atomic>
 
+#include "strata/apps/device_io.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/drivers/gnss/gnss_driver.hpp"
@@ -97,7 +98,19 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceCo
   STRATA_TRY(period_ms, r.integer_or(s, "period_ms", 20, 1, 200));
   STRATA_TRY(port_path, r.string_or(s, "port", ""));
   const core::Duration period = core::Duration::milliseconds(period_ms);
-
+  // NAV-PVT is 100 bytes a solution: a 20 ms recorder period holds a few reads at most.
+  constexpr IoBudget kSerialIo{64, 1024};
+  DeviceIo io(config, context);
+  const auto make = [&](std::unique_ptr<sim::UbxGnssEmulator> emulator,
+                        std::unique_ptr<hal::SerialPort> port) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
+    STRATA_TRY(tapped, io.tap(std::move(port), "serial", kSerialIo));
+    return with_recording(std::make_unique<GnssDevice>(config.name, std::move(emulator), std::move(tapped), period),
+                          context);
+  };
+  if (io.replaying()) {
+    STRATA_TRY(port, io.replay_serial("serial"));
+    return make(nullptr, std::move(port));
+  }
   if (context.backend == Backend::sim) {
     sim::GnssEmulatorConfig emulator_config;
     emulator_config.baud = static_cast<std::uint32_t>(baud);
@@ -119,13 +132,12 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceCo
     auto emulator = std::make_unique<sim::UbxGnssEmulator>(emulator_config);
     auto port = std::make_unique<hal::soft::SoftSerialPort>(port_path.empty() ? "sim:" + config.name : port_path,
                                                             *context.clock, *emulator, static_cast<std::uint32_t>(baud));
-    return with_recording(std::make_unique<GnssDevice>(config.name, std::move(emulator), std::move(port), period),
-                          context);
+    return make(std::move(emulator), std::move(port));
   }
   if (port_path.empty()) return r.error(s, "port", "missing (the receiver's tty, e.g. /dev/ttyTHS1)");
   auto opened = hal::linux_backend::open_serial(hal::SerialConfig{port_path, static_cast<std::uint32_t>(baud)});
   if (!opened.ok()) return core::InitError{opened.error().code, "gnss " + config.name + ": " + opened.error().message};
-  return with_recording(std::make_unique<GnssDevice>(config.name, nullptr, std::move(opened).value(), period), context);
+  return make(nullptr, std::move(opened).value());
 }
 
 }  // namespace strata::apps

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <optional>
 
+#include "strata/apps/device_io.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/drivers/rplidar/driver.hpp"
@@ -22,6 +23,8 @@ constexpr core::Duration kDriverCost = core::Duration::microseconds(60);
 constexpr core::Duration kConsumerPeriod = core::Duration::milliseconds(50);
 constexpr core::Duration kConsumerCost = core::Duration::microseconds(20);
 constexpr std::size_t kRecordSlots = 8;  // revolutions: 0.5 s at the A2's top 15 Hz
+// The serial traffic: at 256000 baud a 20 ms recorder period brings about 512 bytes, read every 5 ms.
+constexpr IoBudget kSerialIo{128, 1024};
 
 using RevolutionConsumer = QueueDrainTask<rp::RplidarDriver::RevolutionQueue, rp::Revolution>;
 
@@ -138,6 +141,18 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
   STRATA_TRY(port_path, r.string_or(s, "port", ""));
   const core::Duration period = core::Duration::milliseconds(period_ms);
 
+  DeviceIo io(config, context);
+  const auto make = [&](std::unique_ptr<sim::RplidarEmulator> emulator,
+                        std::unique_ptr<hal::SerialPort> port) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
+    STRATA_TRY(tapped, io.tap(std::move(port), "serial", kSerialIo));
+    return with_recording(std::make_unique<RplidarDevice>(config.name, std::move(emulator), std::move(tapped),
+                                                          *context.clock, driver_config, period),
+                          context);
+  };
+  if (io.replaying()) {
+    STRATA_TRY(port, io.replay_serial("serial"));
+    return make(nullptr, std::move(port));
+  }
   if (context.backend == Backend::sim) {
     if (*mode == rp::ScanMode::dense && !reports_dense_mode(model)) {
       return r.error(s["mode"], "mode", "the emulated " + model_name + " reports no dense mode (the a2m12 has DenseBoost)");
@@ -149,18 +164,14 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
     auto port = std::make_unique<hal::soft::SoftSerialPort>(port_path.empty() ? "sim:" + config.name : port_path,
                                                             *context.clock, *emulator,
                                                             static_cast<std::uint32_t>(baud));
-    return with_recording(std::make_unique<RplidarDevice>(config.name, std::move(emulator), std::move(port),
-                                                          *context.clock, driver_config, period),
-                          context);
+    return make(std::move(emulator), std::move(port));
   }
   if (port_path.empty()) return r.error(s, "port", "missing (the tty of the lidar, e.g. /dev/ttyUSB0)");
   auto opened = hal::linux_backend::open_serial(hal::SerialConfig{port_path, static_cast<std::uint32_t>(baud)});
   if (!opened.ok()) {
     return core::InitError{opened.error().code, "rplidar " + config.name + ": " + opened.error().message};
   }
-  return with_recording(std::make_unique<RplidarDevice>(config.name, nullptr, std::move(opened).value(),
-                                                        *context.clock, driver_config, period),
-                        context);
+  return make(nullptr, std::move(opened).value());
 }
 
 }  // namespace strata::apps

@@ -1,6 +1,7 @@
 #include "strata/core/cdr/mcap_ros2.hpp"
 
 #include <array>
+#include <vector>
 
 namespace strata::core::ros2 {
 namespace {
@@ -26,8 +27,10 @@ constexpr std::string_view kDefaultQos =
 
 }  // namespace
 
-InitResult<std::uint16_t> add_channel(mcap::McapWriter& writer, std::uint16_t schema_id, std::string_view topic) {
-  const std::array<mcap::McapWriter::MetadataEntry, 1> metadata{{{"offered_qos_profiles", kDefaultQos}}};
+InitResult<std::uint16_t> add_channel(mcap::McapWriter& writer, std::uint16_t schema_id, std::string_view topic,
+                                      std::span<const mcap::McapWriter::MetadataEntry> extra) {
+  std::vector<mcap::McapWriter::MetadataEntry> metadata{{"offered_qos_profiles", kDefaultQos}};
+  metadata.insert(metadata.end(), extra.begin(), extra.end());
   return writer.add_channel(schema_id, topic, "cdr", metadata);
 }
 

@@ -298,4 +298,21 @@ void read(cdr::CdrReader& r, Odometry& v, DecodeScratch& s) {
   read(r, v.twist, s);
 }
 
+void write(cdr::CdrWriter& w, const DeviceIo& v) {
+  write(w, v.stamp);
+  w.u8(v.call);
+  w.u32(v.tag);
+  w.i32(v.result);
+  w.sequence(v.request);
+  w.sequence(v.response);
+}
+void read(cdr::CdrReader& r, DeviceIo& v, DecodeScratch& s) {
+  read(r, v.stamp, s);
+  r.u8(v.call);
+  r.u32(v.tag);
+  r.i32(v.result);
+  r.byte_sequence(v.request);
+  r.byte_sequence(v.response);
+}
+
 }  // namespace strata::core::ros2

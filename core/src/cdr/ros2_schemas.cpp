@@ -13,7 +13,7 @@ struct Definition {
 };
 
 // Field lists as in the ROS 2 (Humble) interface packages, without comments.
-constexpr std::array<Definition, 19> kDefinitions{{
+constexpr std::array<Definition, 20> kDefinitions{{
     {"builtin_interfaces/msg/Time", "int32 sec\nuint32 nanosec\n"},
     {"std_msgs/msg/Header", "builtin_interfaces/Time stamp\nstring frame_id\n"},
     {"geometry_msgs/msg/Vector3", "float64 x\nfloat64 y\nfloat64 z\n"},
@@ -67,6 +67,15 @@ constexpr std::array<Definition, 19> kDefinitions{{
      "string child_frame_id\n"
      "geometry_msgs/PoseWithCovariance pose\n"
      "geometry_msgs/TwistWithCovariance twist\n"},
+    // Strata's own (hal::io_log::IoCall values as constants, so a generic reader can name the call).
+    {"strata_msgs/msg/DeviceIo",
+     "uint8 SERIAL_READ = 1\nuint8 SERIAL_WRITE = 2\nuint8 SERIAL_SET_BAUD = 3\nuint8 SERIAL_SET_DTR = 4\n"
+     "uint8 SERIAL_SET_RTS = 5\nuint8 SERIAL_FLUSH_INPUT = 6\nuint8 BUS_TRANSFER = 7\nuint8 SPI_FULLDUPLEX = 8\n"
+     "uint8 GPIO_EDGE = 9\nuint8 GPIO_LEVEL = 10\nuint8 HID_INPUT_REPORT = 11\nuint8 HID_SET_FEATURE = 12\n"
+     "uint8 HID_GET_FEATURE = 13\nuint8 USB_CONTROL = 14\nuint8 USB_BULK = 15\nuint8 USB_INTERRUPT = 16\n"
+     "uint8 USB_CLEAR_HALT = 17\nuint8 CAN_RECEIVE = 18\nuint8 CAN_SEND = 19\nuint8 VIDEO_FRAME = 20\n"
+     "builtin_interfaces/Time stamp\n"
+     "uint8 call\nuint32 tag\nint32 result\nuint8[] request\nuint8[] response\n"},
 }};
 
 const Definition* find(std::string_view name) {

@@ -2,7 +2,21 @@
 
 #include <array>
 
+#if STRATA_HAVE_ISAL
+#include <isa-l/crc.h>
+#endif
+
 namespace strata::core::mcap {
+
+#if STRATA_HAVE_ISAL
+
+void Crc32::update(std::span<const std::uint8_t> bytes) {
+  // ISA-L takes and returns the finished CRC (zlib's convention); state_ holds it inverted.
+  state_ = ~crc32_gzip_refl(~state_, bytes.data(), bytes.size());
+}
+
+#else
+
 namespace {
 
 constexpr std::uint32_t kPolynomial = 0xEDB88320u;  // 0x04C11DB7 reflected
@@ -39,5 +53,7 @@ void Crc32::update(std::span<const std::uint8_t> bytes) {
   while (n-- > 0) c = (c >> 8) ^ kTables[0][(c ^ *p++) & 0xFFu];
   state_ = c;
 }
+
+#endif
 
 }  // namespace strata::core::mcap

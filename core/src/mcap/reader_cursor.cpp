@@ -8,14 +8,19 @@ namespace strata::core::mcap {
 
 using detail::to_time;
 
+// Sources are recycled through `spare` with their buffers, so that reading a long log settles into
+// reusing the same memory (a replay's steady state allocates nothing once the largest chunk was seen).
 void McapReader::Impl::load_source(const ChunkInfo& chunk) {
   Source src;
   if (!spare.empty()) {
-    src.bytes = std::move(spare.back());
+    src = std::move(spare.back());
     spare.pop_back();
   }
+  src.entries.clear();
+  src.pos = 0;
+  src.loose = false;
   if (!load_chunk(chunk.offset, chunk.length, src.bytes)) {
-    spare.push_back(std::move(src.bytes));
+    spare.push_back(std::move(src));
     return;
   }
   walk_chunk(src.bytes, chunk.offset, [&](const detail::RecordView& rec) {
@@ -25,14 +30,16 @@ void McapReader::Impl::load_source(const ChunkInfo& chunk) {
     if (m.log_time < seek_start || m.log_time > seek_end || !wanted(m.channel_id)) return;
     src.entries.push_back({m.log_time, chunk.offset, rec.offset + kRecordPrefixBytes, rec.content.size()});
   });
-  std::stable_sort(src.entries.begin(), src.entries.end(),
-                   [](const Entry& a, const Entry& b) { return a.log_time < b.log_time; });
+  // By time, then file position: stable without stable_sort's buffer.
+  std::sort(src.entries.begin(), src.entries.end(), [](const Entry& a, const Entry& b) {
+    return a.log_time < b.log_time || (a.log_time == b.log_time && a.offset < b.offset);
+  });
   active.push_back(std::move(src));
 }
 
 void McapReader::seek(Timestamp start, Timestamp end, std::span<const std::uint16_t> channel_ids) {
   Impl& m = *impl_;
-  for (Impl::Source& s : m.active) m.spare.push_back(std::move(s.bytes));
+  for (Impl::Source& s : m.active) m.spare.push_back(std::move(s));
   m.active.clear();
   m.seek_start = start.ns < 0 ? 0 : static_cast<std::uint64_t>(start.ns);
   m.seek_end = end.ns < 0 ? 0 : static_cast<std::uint64_t>(end.ns);
@@ -58,13 +65,32 @@ void McapReader::seek(Timestamp start, Timestamp end, std::span<const std::uint1
   std::stable_sort(loose.entries.begin(), loose.entries.end(),
                    [](const Impl::Entry& a, const Impl::Entry& b) { return a.log_time < b.log_time; });
   if (!loose.entries.empty()) m.active.push_back(std::move(loose));
+  // Room for the chunks that overlap in time (usually a few) without growing while reading, and
+  // spare sources sized for the largest chunk (a message record takes at least kMinMessageRecordBytes).
+  constexpr std::size_t kPresized = 4;
+  constexpr std::size_t kMinMessageRecordBytes = 31;
+  m.active.reserve(std::min<std::size_t>(m.pending.size() + 1, 64));
+  m.spare.reserve(m.spare.size() + kPresized + 8);
+  std::uint64_t largest = 0, largest_record = 0;
+  for (std::size_t i : m.pending) {
+    largest = std::max(largest, m.chunks[i].uncompressed_size);
+    largest_record = std::max(largest_record, m.chunks[i].length);
+  }
+  if (largest > m.opt.max_chunk_bytes) largest = m.opt.max_chunk_bytes;
+  if (largest_record > m.opt.max_chunk_bytes + (m.opt.max_chunk_bytes >> 3) + 4096) largest_record = 0;
+  m.record_buf.reserve(static_cast<std::size_t>(largest_record));
+  while (m.spare.size() < kPresized && largest > 0) m.spare.emplace_back();
+  for (Impl::Source& s : m.spare) {
+    s.bytes.reserve(static_cast<std::size_t>(largest));
+    s.entries.reserve(static_cast<std::size_t>(largest / kMinMessageRecordBytes + 1));
+  }
 }
 
 bool McapReader::next(MessageView& out) {
   Impl& m = *impl_;
   for (std::size_t i = 0; i < m.active.size();) {  // drop sources the previous call used up
     if (m.active[i].pos == m.active[i].entries.size()) {
-      m.spare.push_back(std::move(m.active[i].bytes));
+      m.spare.push_back(std::move(m.active[i]));
       m.active.erase(m.active.begin() + static_cast<std::ptrdiff_t>(i));
     } else {
       ++i;

@@ -74,7 +74,7 @@ struct McapReader::Impl {
 
   // Cursor state.
   std::vector<Source> active;
-  std::vector<std::vector<std::uint8_t>> spare;
+  std::vector<Source> spare;  // used-up sources, their buffers kept for the next chunk
   std::vector<std::size_t> pending;  // chunk indices by message_start
   std::size_t next_pending = 0;
   std::uint64_t seek_start = 0;

@@ -14,12 +14,17 @@
 
 namespace strata::apps {
 
-enum class Backend : std::uint8_t { sim, linux_os };
+// replay: the drivers run on simulated time against a log's device channels (docs/recording.md).
+enum class Backend : std::uint8_t { sim, linux_os, replay };
+const char* to_string(Backend backend);  // as the config spells it: sim, linux, replay
+// Backends whose time is simulated (rtos_sim), as opposed to the wall clock.
+inline bool simulated_time(Backend b) { return b != Backend::linux_os; }
 enum class Pace : std::uint8_t { fast, realtime };
 
 struct RunConfig {
   core::Duration duration{};  // 0: until SIGINT/SIGTERM
   Pace pace = Pace::fast;     // sim backend: as fast as possible, or paced to the wall clock
+  double speed = 1.0;         // pace realtime: simulated seconds per wall-clock second
   std::uint64_t seed = 1;     // sim backend: seeds every random choice (noise, faults)
 };
 
@@ -39,7 +44,13 @@ struct RecordConfig {
   std::filesystem::path path;  // empty: no recording; a relative path is relative to output_dir
   core::mcap::Compression compression = core::mcap::Compression::zstd;
   std::size_t chunk_bytes = 1u << 20;  // a chunk is written (and synced) once its records reach this
+  bool device_io = true;  // also the device channels: every call at each device's HAL boundary
   bool enabled() const { return !path.empty(); }
+};
+
+// `replay:` (backend: replay) - the log whose device channels answer the drivers.
+struct ReplayConfig {
+  std::filesystem::path log;
 };
 
 // One configured device. Its kind-specific settings stay a YAML node until the driver for that kind
@@ -58,6 +69,7 @@ struct DaemonConfig {
   HealthConfig health;
   SchedulerConfig scheduler;
   RecordConfig record;
+  ReplayConfig replay;
   std::vector<DeviceConfig> devices;
 };
 

@@ -24,6 +24,18 @@ struct RecordSummary {
   std::uint64_t chunks = 0;
   std::uint64_t bytes = 0;
   bool closed = false;  // summary and footer written (the reason is in warnings when not)
+  std::vector<std::pair<std::string, std::uint64_t>> stream_drops;  // the streams that dropped, and how many
+};
+
+// backend: replay - how the log answered the drivers, all devices together.
+struct ReplaySummary {
+  bool enabled = false;
+  std::uint64_t data_events = 0;   // data handed to the drivers
+  std::uint64_t transactions = 0;  // calls answered from the log
+  std::uint64_t divergences = 0;   // calls that differ from the logged ones
+  std::uint64_t log_exhausted = 0; // calls made after the log's last answer for their interface
+  std::uint64_t undecodable = 0;   // device messages that are not DeviceIo
+  std::uint64_t refused = 0;       // events a full replay queue refused
 };
 
 struct RunSummary {
@@ -33,6 +45,7 @@ struct RunSummary {
   std::uint64_t deadline_misses = 0;
   std::vector<std::string> warnings;  // e.g. SCHED_FIFO not permitted
   RecordSummary record;
+  ReplaySummary replay;
 };
 
 // Called from the main thread after each slice of a simulated run: the fraction done in [0, 1], or

@@ -38,6 +38,7 @@ class DeviceRuntime {
 };
 
 class Recorder;
+class ReplaySession;
 
 struct DeviceContext {
   Backend backend = Backend::sim;
@@ -45,6 +46,7 @@ struct DeviceContext {
   std::uint64_t seed = 1;
   std::filesystem::path source;  // the config file, for error messages
   Recorder* recorder = nullptr;  // set when `record:` is on: devices add their streams and channels
+  ReplaySession* replay = nullptr;  // backend: replay - the log the devices' interfaces answer from
 };
 
 using DeviceFactory = core::InitResult<std::unique_ptr<DeviceRuntime>> (*)(const DeviceConfig&, const DeviceContext&);

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "strata/apps/config.hpp"
@@ -36,10 +37,12 @@ class Recorder final : public core::Task {
   core::InitResult<RecordStream*> add_stream(std::string name, std::size_t slots, std::size_t slot_bytes);
   // Start-up: a channel on `topic` carrying ROS 2 type Msg; the index goes into RecordStream::record().
   template <typename Msg>
-  core::InitResult<std::uint16_t> add_channel(std::string topic) {
-    return add_channel(std::move(topic), core::ros2::MessageType<Msg>::name);
+  core::InitResult<std::uint16_t> add_channel(std::string topic, std::vector<std::pair<std::string, std::string>> metadata = {}) {
+    return add_channel(std::move(topic), core::ros2::MessageType<Msg>::name, std::move(metadata));
   }
-  core::InitResult<std::uint16_t> add_channel(std::string topic, std::string_view type_name);
+  // `metadata` goes into the channel record (the device channels carry their device's configuration).
+  using Metadata = std::vector<std::pair<std::string, std::string>>;
+  core::InitResult<std::uint16_t> add_channel(std::string topic, std::string_view type_name, Metadata metadata = {});
 
   // Start-up, after every device: creates the log with its schemas and channels.
   core::InitStatus open();
@@ -57,6 +60,7 @@ class Recorder final : public core::Task {
   struct Channel {
     std::string topic;
     std::string_view type_name;
+    Metadata metadata;
     std::uint16_t writer_id = 0;
   };
   void drain(RecordStream& stream, std::size_t limit);

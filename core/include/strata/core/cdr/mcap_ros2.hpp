@@ -21,7 +21,9 @@ InitResult<std::uint16_t> add_schema(mcap::McapWriter& writer) {
 
 // Start-up: a CDR channel on `topic` with the default QoS ros2 bag records for a reliable,
 // volatile publisher.
-InitResult<std::uint16_t> add_channel(mcap::McapWriter& writer, std::uint16_t schema_id, std::string_view topic);
+// `extra` metadata entries follow rosbag2's QoS entry.
+InitResult<std::uint16_t> add_channel(mcap::McapWriter& writer, std::uint16_t schema_id, std::string_view topic,
+                                      std::span<const mcap::McapWriter::MetadataEntry> extra = {});
 
 // Run path: encodes msg into the log. log_time is when Strata received it, publish_time when the
 // sample was taken (usually the header stamp).

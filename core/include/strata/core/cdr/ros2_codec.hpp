@@ -61,6 +61,7 @@ STRATA_ROS2_CODEC(CameraInfo)
 STRATA_ROS2_CODEC(NavSatStatus)
 STRATA_ROS2_CODEC(NavSatFix)
 STRATA_ROS2_CODEC(Odometry)
+STRATA_ROS2_CODEC(DeviceIo)
 #undef STRATA_ROS2_CODEC
 
 // Bytes of the whole payload, encapsulation header included.

@@ -149,4 +149,18 @@ struct Odometry {  // nav_msgs/msg/Odometry
   TwistWithCovariance twist;
 };
 
+// Strata's own: one call at a device's HAL boundary as the driver made it (hal/io_log/), so that a
+// replay can give the drivers the same answers. `call` names the interface call (hal::io_log::IoCall),
+// `tag` its address (endpoint, CAN id, report id), `result` its status (>= 0: ok or a count/value;
+// < 0: minus the core::ErrorCode). `time` is the host clock when the call returned, or the device's
+// timestamp of the event when it has one (a GPIO edge, a CAN frame, a camera frame's capture).
+struct DeviceIo {  // strata_msgs/msg/DeviceIo
+  Time stamp;
+  std::uint8_t call = 0;
+  std::uint32_t tag = 0;
+  std::int32_t result = 0;
+  std::span<const std::uint8_t> request;   // what the host sent
+  std::span<const std::uint8_t> response;  // what the device returned
+};
+
 }  // namespace strata::core::ros2

@@ -37,6 +37,7 @@ STRATA_ROS2_TYPE(CameraInfo, "sensor_msgs/msg/CameraInfo")
 STRATA_ROS2_TYPE(NavSatStatus, "sensor_msgs/msg/NavSatStatus")
 STRATA_ROS2_TYPE(NavSatFix, "sensor_msgs/msg/NavSatFix")
 STRATA_ROS2_TYPE(Odometry, "nav_msgs/msg/Odometry")
+STRATA_ROS2_TYPE(DeviceIo, "strata_msgs/msg/DeviceIo")
 #undef STRATA_ROS2_TYPE
 
 // The full ros2msg definition of a type named as above; empty for a type not in the table.

@@ -1,6 +1,7 @@
 #pragma once
 // CRC-32 as MCAP uses it (IEEE 802.3 polynomial, reflected, initial and final XOR 0xFFFFFFFF: the
-// same value as zlib's crc32). Slicing-by-8 tables, so a chunk costs well under a byte per cycle.
+// same value as zlib's crc32). ISA-L's carry-less-multiply code where the build has it, else
+// slicing-by-8 tables (core/CMakeLists.txt says which and why).
 #include <cstdint>
 #include <span>
 
