@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "strata/sim/sensor_mount.hpp"
+
 namespace strata::sim {
 
 namespace {
@@ -101,29 +103,13 @@ Vec3 rotated_gravity(const Bmi055Motion& m, double t_s) {
   return out;
 }
 
-// What the chip measures on a trajectory: angular rate and specific force at its mounting point, in its
-// own axes. The lever arm adds alpha x r + w x (w x r); alpha comes from a central difference of the
-// body rate over 1 ms, because trajectories give rates, not angular accelerations.
+// What the chip measures on a trajectory, through its mounting (the shared lever-arm model).
 void trajectory_truth(const Bmi055Motion& m, double t_s, Vec3& gyro_radps, Vec3& accel_mps2) {
-  const double t = t_s + m.time_offset_s;
-  const TrajectoryPoint point = m.trajectory->at(t);
-  const ImuTruth body = imu_truth(point, m.gravity_world_m_s2);
-  Eigen::Vector3d f_body = body.accel_body_m_s2;
-  const Eigen::Vector3d& r = m.p_body_sensor_m;
-  if (!r.isZero(0.0)) {
-    constexpr double kHalfStep_s = 0.5e-3;
-    const Eigen::Vector3d alpha =
-        (m.trajectory->at(t + kHalfStep_s).omega_body_rad_s - m.trajectory->at(t - kHalfStep_s).omega_body_rad_s) /
-        (2.0 * kHalfStep_s);
-    const Eigen::Vector3d& w = point.omega_body_rad_s;
-    f_body += alpha.cross(r) + w.cross(w.cross(r));
-  }
-  const Eigen::Quaterniond q_sensor_body = m.q_body_sensor.conjugate();
-  const Eigen::Vector3d gyro = q_sensor_body * body.gyro_body_rad_s;
-  const Eigen::Vector3d accel = q_sensor_body * f_body;
+  const SensorMount mount{m.q_body_sensor, m.p_body_sensor_m, m.time_offset_s};
+  const ImuTruth truth = imu_truth_at_mount(*m.trajectory, mount, t_s, m.gravity_world_m_s2);
   for (int i = 0; i < 3; ++i) {
-    gyro_radps[static_cast<std::size_t>(i)] = gyro[i];
-    accel_mps2[static_cast<std::size_t>(i)] = accel[i];
+    gyro_radps[static_cast<std::size_t>(i)] = truth.gyro_body_rad_s[i];
+    accel_mps2[static_cast<std::size_t>(i)] = truth.accel_body_m_s2[i];
   }
 }
 

@@ -66,6 +66,7 @@ constexpr std::uint16_t kRectSizes[16][2] = {{1920, 1080}, {1280, 720}, {640, 48
                                              {1152, 1152}};
 constexpr std::size_t kCoefficientsBytes = 576;
 constexpr std::size_t kEepromBytes = 520;
+constexpr std::size_t kNormalTableSize = 1u << 14;
 
 // §3.4 Linux table: report = 1000 / k, k from {63:1, 200:2, 250:3, 400:4}.
 int rate_for(std::uint8_t id, std::uint16_t report) {
@@ -74,7 +75,31 @@ int rate_for(std::uint8_t id, std::uint16_t report) {
 }
 }  // namespace
 
-D435iEmulator::D435iEmulator(const D435iEmulatorConfig& config) : config_(config), rng_(config.seed) {
+D435iEmulator::D435iEmulator(const D435iEmulatorConfig& config)
+    : config_(config), rng_(config.seed), depth_rng_(config.seed ^ 0xD3E7ull) {
+  if (config_.scene && (config_.scene->scene.world == nullptr || config_.scene->scene.trajectory == nullptr)) {
+    config_.scene.reset();  // an incomplete scene: the plane-and-box scene (scene_mode() tells)
+  }
+  if (config_.scene) {
+    const std::size_t pixels = std::size_t{config_.width} * config_.height;
+    truth_depth_m_.assign(pixels, 0.0f);
+    truth_albedo_.assign(pixels, 0.0f);
+    // Standard normal deviates drawn once and made exactly zero-mean and unit-variance: the per-pixel
+    // noise picks them by random 14-bit indices, a few times cheaper than drawing each.
+    normal_table_.resize(kNormalTableSize);
+    double sum = 0.0, sum_sq = 0.0;
+    for (float& v : normal_table_) {
+      v = static_cast<float>(depth_rng_.normal());
+      sum += static_cast<double>(v);
+    }
+    const double mean = sum / kNormalTableSize;
+    for (float& v : normal_table_) {
+      v = static_cast<float>(static_cast<double>(v) - mean);
+      sum_sq += static_cast<double>(v) * static_cast<double>(v);
+    }
+    const double scale = 1.0 / std::sqrt(sum_sq / kNormalTableSize);
+    for (float& v : normal_table_) v = static_cast<float>(static_cast<double>(v) * scale);
+  }
   power_cycle(core::Timestamp{});
 }
 
@@ -114,8 +139,14 @@ void D435iEmulator::repeat_next_timestamps(int n) { repeats_left_ = n; }
 void D435iEmulator::emit(int index, core::Timestamp t, hal::soft::HidReportSink& sink) {
   D435iVec3 v;
   double lsb;
+  D435iVec3 specific_force = config_.specific_force, angular_rate = config_.angular_rate;
+  if (config_.scene) {
+    const ImuTruth truth = imu_truth(t);
+    specific_force = {truth.accel_body_m_s2.x(), truth.accel_body_m_s2.y(), truth.accel_body_m_s2.z()};
+    angular_rate = {truth.gyro_body_rad_s.x(), truth.gyro_body_rad_s.y(), truth.gyro_body_rad_s.z()};
+  }
   if (index == 0) {
-    v = config_.specific_force;
+    v = specific_force;
     v.x += rng_.normal(0.0, config_.accel_noise);
     v.y += rng_.normal(0.0, config_.accel_noise);
     v.z += rng_.normal(0.0, config_.accel_noise);
@@ -124,9 +155,9 @@ void D435iEmulator::emit(int index, core::Timestamp t, hal::soft::HidReportSink&
          (v.z + e.accel_bias_mps2.z) / e.accel_scale.z};
     lsb = kAccelLsb;
   } else {
-    v.x = config_.angular_rate.x + config_.gyro_bias.x + rng_.normal(0.0, config_.gyro_noise);
-    v.y = config_.angular_rate.y + config_.gyro_bias.y + rng_.normal(0.0, config_.gyro_noise);
-    v.z = config_.angular_rate.z + config_.gyro_bias.z + rng_.normal(0.0, config_.gyro_noise);
+    v.x = angular_rate.x + config_.gyro_bias.x + rng_.normal(0.0, config_.gyro_noise);
+    v.y = angular_rate.y + config_.gyro_bias.y + rng_.normal(0.0, config_.gyro_noise);
+    v.z = angular_rate.z + config_.gyro_bias.z + rng_.normal(0.0, config_.gyro_noise);
     const D435iVec3& k = config_.imu_errors.gyro_scale;
     v = {v.x / k.x, v.y / k.y, v.z / k.z};
     lsb = kGyroLsb;
@@ -201,6 +232,97 @@ std::uint16_t D435iEmulator::scene_depth_mm(std::uint16_t u, std::uint16_t v) co
   const bool in_box = u >= config_.width / 3 && u < 2 * config_.width / 3 && v >= config_.height / 3 &&
                       v < 2 * config_.height / 3;
   return in_box ? config_.box_mm : config_.plane_mm;
+}
+
+world::PinholeIntrinsics D435iEmulator::depth_intrinsics() const {
+  const double w = config_.width, h = config_.height;
+  const D435iDepthOptics& o = config_.optics;
+  // As the coefficients table's rectified entry for this resolution.
+  const double f = static_cast<double>(static_cast<float>(o.focal_px_at_1280 * std::max(w / 1280.0, h / 800.0)));
+  world::PinholeIntrinsics k;
+  k.width_px = config_.width;
+  k.height_px = config_.height;
+  k.fx_px = k.fy_px = f;
+  k.cx_px = static_cast<double>(static_cast<float>(w / 2.0 + o.ppx_offset_px));
+  k.cy_px = static_cast<double>(static_cast<float>(h / 2.0 + o.ppy_offset_px));
+  return k;
+}
+
+Eigen::Isometry3d D435iEmulator::T_world_depth(core::Timestamp t) const {
+  return T_world_sensor(*config_.scene->scene.trajectory, config_.scene->depth_mount, t.to_seconds());
+}
+
+ImuTruth D435iEmulator::imu_truth(core::Timestamp t) const {
+  const D435iScene& sc = *config_.scene;
+  return imu_truth_at_mount(*sc.scene.trajectory, sc.imu_mount, t.to_seconds(), sc.gravity_world_m_s2);
+}
+
+double D435iEmulator::depth_noise(double sigma_m) {
+  if (noise_draws_left_ == 0) {
+    noise_bits_ = depth_rng_.next_u64();
+    noise_draws_left_ = 4;
+  }
+  const auto index = static_cast<std::size_t>(noise_bits_ & (kNormalTableSize - 1));
+  noise_bits_ >>= 16;
+  --noise_draws_left_;
+  return sigma_m * static_cast<double>(normal_table_[index]);
+}
+
+core::Status D435iEmulator::render_scene_frame(core::Timestamp t, std::span<std::uint8_t> z16_out) {
+  if (!config_.scene) return core::Status{core::ErrorCode::invalid_argument, "D435i emulator: not in scene mode"};
+  const std::size_t w = config_.width, h = config_.height;
+  if (z16_out.size() < w * h * 2) return core::Status{core::ErrorCode::capacity_exceeded, "D435i emulator: Z16 buffer too small"};
+  const D435iScene& sc = *config_.scene;
+  const world::PinholeIntrinsics k = depth_intrinsics();
+  // The corner ray is the longest: render far enough that every depth up to max_depth_m is seen.
+  const double corner_x = std::max(k.cx_px, static_cast<double>(w) - k.cx_px) / k.fx_px;
+  const double corner_y = std::max(k.cy_px, static_cast<double>(h) - k.cy_px) / k.fy_px;
+  const double max_range_m = sc.max_depth_m * std::sqrt(1.0 + corner_x * corner_x + corner_y * corner_y);
+  last_frame_time_ = t;
+  if (const core::Status status = sc.scene.world->render_depth(T_world_depth(t), k, max_range_m,
+                                                                {truth_depth_m_, truth_albedo_});
+      !status.ok()) {
+    return status;
+  }
+  const double f_b = k.fx_px * std::abs(config_.optics.baseline_mm) * 1e-3;
+  const double sigma_per_z2 = sc.subpixel_rms_px / f_b;
+  const double counts_per_m = 1e6 / static_cast<double>(config_.depth_units_um);
+  // The rules in float, as the image is.
+  const float jump = static_cast<float>(1.0 - sc.edge_jump_fraction);
+  const auto z_min = static_cast<float>(sc.min_depth_m), z_max = static_cast<float>(sc.max_depth_m);
+  const auto dark_per_m2 = static_cast<float>(sc.dark_albedo_per_m2);
+  const auto band_f_b = sc.left_band ? static_cast<float>(f_b) : 0.0f;
+  const float* z = truth_depth_m_.data();
+  const float* albedo = truth_albedo_.data();
+  std::uint8_t* out = z16_out.data();
+  for (std::size_t v = 0; v < h; ++v) {
+    const float* row = z + v * w;
+    const float* above = v > 0 ? row - w : nullptr;
+    const float* below = v + 1 < h ? row + w : nullptr;
+    for (std::size_t u = 0; u < w; ++u) {
+      const std::size_t i = v * w + u;
+      const float zf = row[u];
+      std::uint16_t counts = 0;
+      if (zf >= z_min && zf <= z_max && albedo[i] >= dark_per_m2 * zf * zf &&
+          static_cast<float>(u) * zf >= band_f_b) {
+        // The farther side of a discontinuity: a neighbour nearer by more than the jump (a miss, 0,
+        // is never nearer).
+        const float near_limit = zf * jump;
+        const auto nearer = [near_limit](float n) { return n > 0.0f && n < near_limit; };
+        const bool edge = (u > 0 && nearer(row[u - 1])) || (u + 1 < w && nearer(row[u + 1])) ||
+                          (above != nullptr && nearer(above[u])) || (below != nullptr && nearer(below[u]));
+        if (!edge) {
+          const double zm = static_cast<double>(zf);
+          // Rounded by truncation of a non-negative value: lround is a libm call on x86-64's baseline.
+          const double c = std::clamp((zm + depth_noise(sigma_per_z2 * zm * zm)) * counts_per_m + 0.5, 0.0, 65535.0);
+          counts = static_cast<std::uint16_t>(c);
+        }
+      }
+      out[2 * i] = static_cast<std::uint8_t>(counts);
+      out[2 * i + 1] = static_cast<std::uint8_t>(counts >> 8);
+    }
+  }
+  return core::Status::success();
 }
 
 std::size_t D435iEmulator::write_coefficients_table(std::span<std::uint8_t> out) const {
@@ -420,11 +542,16 @@ core::Result<std::size_t> D435iEmulator::bulk(std::uint8_t endpoint, std::span<s
   p[10] = static_cast<std::uint8_t>(sof);
   p[11] = static_cast<std::uint8_t>(sof >> 8);
   std::uint8_t* px = p + kDepthHeaderBytes;
-  for (std::uint16_t v = 0; v < config_.height; ++v) {
-    for (std::uint16_t u = 0; u < config_.width; ++u) {
-      const std::uint16_t z = scene_depth_mm(u, v);
-      *px++ = static_cast<std::uint8_t>(z);
-      *px++ = static_cast<std::uint8_t>(z >> 8);
+  if (config_.scene) {
+    const std::span<std::uint8_t> pixels(px, total - kDepthHeaderBytes);
+    if (const core::Status status = render_scene_frame(frame_time, pixels); !status.ok()) return status;
+  } else {
+    for (std::uint16_t v = 0; v < config_.height; ++v) {
+      for (std::uint16_t u = 0; u < config_.width; ++u) {
+        const std::uint16_t z = scene_depth_mm(u, v);
+        *px++ = static_cast<std::uint8_t>(z);
+        *px++ = static_cast<std::uint8_t>(z >> 8);
+      }
     }
   }
   ++frames_sent_;

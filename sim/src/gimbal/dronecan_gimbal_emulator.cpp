@@ -86,6 +86,8 @@ GimbalQuaternion qslerp(const GimbalQuaternion& a, GimbalQuaternion b, double u)
   return qnormalize({ka * a.x + kb * b.x, ka * a.y + kb * b.y, ka * a.z + kb * b.z, ka * a.w + kb * b.w});
 }
 
+GimbalQuaternion qconj(const GimbalQuaternion& q) { return {-q.x, -q.y, -q.z, q.w}; }
+
 void put_half(std::uint8_t* p, double v) {
   const std::uint16_t h = to_half(v);
   p[0] = static_cast<std::uint8_t>(h & 0xFF);
@@ -95,17 +97,27 @@ void put_half(std::uint8_t* p, double v) {
 
 DroneCanGimbalEmulator::DroneCanGimbalEmulator(const GimbalEmulatorConfig& config)
     : config_(config), rng_(config.seed) {
-  segments_.push(Segment{core::Timestamp{}, qnormalize(config_.initial), qnormalize(config_.initial)});
+  segments_.push(Segment{core::Timestamp{}, qnormalize(config_.initial), qnormalize(config_.initial), false});
   status_period_ = core::Duration::from_seconds(1.0 / (config_.status_rate_hz > 0 ? config_.status_rate_hz : 50.0));
+}
+
+GimbalQuaternion DroneCanGimbalEmulator::q_ned_body(core::Timestamp t) const {
+  if (config_.trajectory == nullptr) return {};
+  // R_ned_frd = R_ned_enu · R_world_body · R_flu_frd.
+  const Eigen::Matrix3d R_ned_enu = (Eigen::Matrix3d() << 0, 1, 0, 1, 0, 0, 0, 0, -1).finished();
+  const Eigen::Matrix3d R_flu_frd = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  const Eigen::Matrix3d R = R_ned_enu * config_.trajectory->at(t.to_seconds()).q_world_body.toRotationMatrix() * R_flu_frd;
+  const Eigen::Quaterniond q(R);
+  return {q.x(), q.y(), q.z(), q.w()};
 }
 
 GimbalQuaternion DroneCanGimbalEmulator::truth_at(core::Timestamp t) const {
   std::size_t i = segments_.size() - 1;
   while (i > 0 && segments_[i].start > t) --i;
   const Segment& s = segments_[i];
-  if (t <= s.start) return s.from;
-  const double u = 1.0 - std::exp(-(t - s.start).to_seconds() / config_.time_constant_s);
-  return qslerp(s.from, s.target, u);
+  const double u = t <= s.start ? 0.0 : 1.0 - std::exp(-(t - s.start).to_seconds() / config_.time_constant_s);
+  const GimbalQuaternion q = u == 0.0 ? s.from : qslerp(s.from, s.target, u);
+  return s.fixed_frame ? qnormalize(qmul(qconj(q_ned_body(t)), q)) : q;
 }
 
 void DroneCanGimbalEmulator::on_frame(const hal::CanFrame& frame, core::Timestamp now) {
@@ -160,9 +172,13 @@ void DroneCanGimbalEmulator::on_command(const std::uint8_t* p, std::size_t size,
   if (p[0] != config_.gimbal_id) return;
   const auto h = [&](int at) { return from_half(static_cast<std::uint16_t>(p[at] | (p[at + 1] << 8))); };
   const GimbalQuaternion target = qnormalize({h(2), h(4), h(6), h(8)});
+  const bool fixed_frame = p[1] == 1;
   const Segment& last = segments_.newest();
-  if (std::fabs(qdot(target, last.target)) > 1.0 - 1e-12) return;  // same target: the lag continues
-  segments_.push(Segment{now, truth_at(now), target});
+  // Same target in the same frame: the lag continues.
+  if (last.fixed_frame == fixed_frame && std::fabs(qdot(target, last.target)) > 1.0 - 1e-12) return;
+  const GimbalQuaternion from_body = truth_at(now);
+  const GimbalQuaternion from = fixed_frame ? qnormalize(qmul(q_ned_body(now), from_body)) : from_body;
+  segments_.push(Segment{now, from, target, fixed_frame});
 }
 
 void DroneCanGimbalEmulator::produce_frames(core::Timestamp now, hal::soft::CanFrameSink& bus) {

@@ -1,5 +1,6 @@
 #include "strata/sim/ubx_gnss_emulator.hpp"
 
+#include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 #include <cstring>
 
@@ -34,13 +35,40 @@ std::int32_t scaled(double v, double scale) { return static_cast<std::int32_t>(s
 
 }  // namespace
 
-UbxGnssEmulator::UbxGnssEmulator(const GnssEmulatorConfig& config) : config_(config), rng_(config.seed) {}
+UbxGnssEmulator::UbxGnssEmulator(const GnssEmulatorConfig& config) : config_(config), rng_(config.seed) {
+  if (config_.scene && config_.scene->trajectory == nullptr) config_.scene.reset();  // scene_mode() tells
+  if (config_.scene) {
+    local_ = std::make_unique<GeographicLib::LocalCartesian>(config_.latitude_deg, config_.longitude_deg,
+                                                             config_.height_ellipsoid_m);
+  }
+}
+
+UbxGnssEmulator::~UbxGnssEmulator() = default;
+
+Eigen::Vector3d UbxGnssEmulator::truth_enu_m(core::Timestamp t) const {
+  const GnssScene& sc = *config_.scene;
+  return T_world_sensor(*sc.trajectory, sc.antenna_mount, t.to_seconds()).translation();
+}
+
+Eigen::Vector3d UbxGnssEmulator::truth_velocity_enu_m_s(core::Timestamp t) const {
+  const GnssScene& sc = *config_.scene;
+  return v_world_sensor_m_s(*sc.trajectory, sc.antenna_mount, t.to_seconds());
+}
+
+void UbxGnssEmulator::enu_to_geodetic(const Eigen::Vector3d& p, double& latitude_deg, double& longitude_deg,
+                                      double& height_m) const {
+  local_->Reverse(p.x(), p.y(), p.z(), latitude_deg, longitude_deg, height_m);
+}
 
 void UbxGnssEmulator::on_host_bytes(std::span<const std::uint8_t> bytes, core::Timestamp) {
   host_bytes_ += bytes.size();  // configuration messages are accepted and not acted on
 }
 
 void UbxGnssEmulator::truth_at(core::Timestamp t, double& latitude_deg, double& longitude_deg, double& height_m) const {
+  if (config_.scene) {
+    enu_to_geodetic(truth_enu_m(t), latitude_deg, longitude_deg, height_m);
+    return;
+  }
   const double s = t.to_seconds();
   const double lat0 = config_.latitude_deg * kPi / 180.0;
   const double sin_lat = std::sin(lat0);
@@ -65,11 +93,21 @@ void UbxGnssEmulator::encode_epoch(core::Timestamp t, std::uint8_t* f) {
   for (const hal::soft::TimeWindow& w : config_.outages) in_outage |= w.contains(t);
 
   double lat = 0, lon = 0, height = 0;
-  truth_at(t, lat, lon, height);
-  const double lat_rad = lat * kPi / 180.0;
-  lat += error_north_m_ / 111132.95;  // metres per degree of latitude, near enough for an error
-  lon += error_east_m_ / (111319.49 * std::cos(lat_rad));
-  height += error_up_m_;
+  double v_east = config_.velocity_east_mps, v_north = config_.velocity_north_mps, v_up = config_.velocity_up_mps;
+  if (config_.scene) {
+    const Eigen::Vector3d error_enu_m(error_east_m_, error_north_m_, error_up_m_);
+    enu_to_geodetic(truth_enu_m(t) + error_enu_m, lat, lon, height);
+    const Eigen::Vector3d v = truth_velocity_enu_m_s(t);
+    v_east = v.x();
+    v_north = v.y();
+    v_up = v.z();
+  } else {
+    truth_at(t, lat, lon, height);
+    const double lat_rad = lat * kPi / 180.0;
+    lat += error_north_m_ / 111132.95;  // metres per degree of latitude, near enough for an error
+    lon += error_east_m_ / (111319.49 * std::cos(lat_rad));
+    height += error_up_m_;
+  }
 
   std::memset(f, 0, kFrameBytes);
   f[0] = 0xB5;
@@ -106,11 +144,11 @@ void UbxGnssEmulator::encode_epoch(core::Timestamp t, std::uint8_t* f) {
     put_i32(p, 36, scaled(height - 47.0, 1e3));  // a fixed geoid separation for the MSL height
     put_u32(p, 40, static_cast<std::uint32_t>(model.reported_h_acc_m * 1e3));
     put_u32(p, 44, static_cast<std::uint32_t>(model.reported_v_acc_m * 1e3));
-    put_i32(p, 48, scaled(config_.velocity_north_mps, 1e3));
-    put_i32(p, 52, scaled(config_.velocity_east_mps, 1e3));
-    put_i32(p, 56, scaled(-config_.velocity_up_mps, 1e3));
-    put_i32(p, 60, scaled(std::hypot(config_.velocity_north_mps, config_.velocity_east_mps), 1e3));
-    const double heading = std::atan2(config_.velocity_east_mps, config_.velocity_north_mps) * 180.0 / kPi;
+    put_i32(p, 48, scaled(v_north, 1e3));
+    put_i32(p, 52, scaled(v_east, 1e3));
+    put_i32(p, 56, scaled(-v_up, 1e3));
+    put_i32(p, 60, scaled(std::hypot(v_north, v_east), 1e3));
+    const double heading = std::atan2(v_east, v_north) * 180.0 / kPi;
     put_i32(p, 64, scaled(heading < 0 ? heading + 360.0 : heading, 1e5));
     put_u32(p, 68, 150);
     put_u32(p, 72, 500000);

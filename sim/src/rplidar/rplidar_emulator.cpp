@@ -101,7 +101,11 @@ std::span<const RplidarModeSpec> rplidar_scan_modes(RplidarModel model) {
 
 std::uint16_t rplidar_typical_mode(RplidarModel /*model*/) { return kTypicalMode; }
 
-RplidarEmulator::RplidarEmulator(const RplidarEmulatorConfig& config) : config_(config), rng_(config.seed) {}
+RplidarEmulator::RplidarEmulator(const RplidarEmulatorConfig& config) : config_(config), rng_(config.seed) {
+  if (config_.scene && (config_.scene->scene.world == nullptr || config_.scene->scene.trajectory == nullptr)) {
+    config_.scene.reset();  // an incomplete scene: the room (scene_mode() tells)
+  }
+}
 
 std::uint32_t RplidarEmulator::device_baud() const {
   return config_.model == RplidarModel::a2m8 ? 115200u : 256000u;
@@ -338,11 +342,52 @@ void RplidarEmulator::start_scan(Format format, std::uint32_t us_per_sample_q8, 
   capsule_.fill(0);
 }
 
-std::optional<double> RplidarEmulator::range_mm(double angle_deg) const {
+RplidarBeamTruth RplidarEmulator::beam_truth(core::Timestamp t, double angle_deg) const {
+  return beam_truth(T_world_sensor(*config_.scene->scene.trajectory, config_.scene->mount, t.to_seconds()), angle_deg);
+}
+
+const Eigen::Isometry3d& RplidarEmulator::pose_at(core::Timestamp t) {
+  if (t != pose_time_) {
+    pose_ = T_world_sensor(*config_.scene->scene.trajectory, config_.scene->mount, t.to_seconds());
+    pose_time_ = t;
+  }
+  return pose_;
+}
+
+RplidarBeamTruth RplidarEmulator::beam_truth(const Eigen::Isometry3d& T_world_sensor, double angle_deg) const {
+  const RplidarScene& sc = *config_.scene;
+  RplidarBeamTruth b;
+  b.T_world_sensor = T_world_sensor;
+  const double theta = angle_deg * std::numbers::pi / 180.0;
+  b.direction_world = b.T_world_sensor.linear() * Eigen::Vector3d(std::cos(theta), -std::sin(theta), 0.0);
+  b.hit = sc.scene.world->raycast(b.T_world_sensor.translation(), b.direction_world, config_.max_range_m);
+  if (!b.hit || b.hit->range_m < sc.min_range_m) return b;
+  const double r = b.hit->range_m;
+  const double cos_incidence = std::abs(b.hit->normal_world.dot(b.direction_world));
+  const double signal = b.hit->albedo * cos_incidence * (config_.max_range_m / r) * (config_.max_range_m / r) / sc.min_signal;
+  if (signal < 1.0) return b;
+  b.range_m = r;
+  b.quality = static_cast<std::uint8_t>(std::clamp(std::lround(15.0 + 8.0 * std::log2(signal)), 1L, 63L));
+  return b;
+}
+
+RplidarEmulator::Echo RplidarEmulator::echo(double angle_deg, core::Timestamp t) {
+  if (config_.scene) {
+    const RplidarBeamTruth b = beam_truth(pose_at(t), angle_deg + jitter_deg_);
+    if (b.quality == 0) return {};
+    return {b.range_m * 1000.0, b.quality};
+  }
   const double bearing = config_.pose.yaw_rad - angle_deg * std::numbers::pi / 180.0;
   const auto range = config_.room.range_m(config_.pose.x_m, config_.pose.y_m, bearing);
-  if (!range || *range > config_.max_range_m) return std::nullopt;
-  return *range * 1000.0;
+  if (!range || *range > config_.max_range_m) return {};
+  return {*range * 1000.0, 47};
+}
+
+RplidarEmulator::Echo RplidarEmulator::sample_echo(double angle_deg, core::Timestamp t) {
+  if (!config_.scene) return echo(angle_deg, t);
+  last_beam_ = beam_truth(pose_at(t), angle_deg + jitter_deg_);
+  if (last_beam_.quality == 0) return {};
+  return {last_beam_.range_m * 1000.0, last_beam_.quality};
 }
 
 std::uint16_t RplidarEmulator::with_noise(std::optional<double> range) {
@@ -378,6 +423,7 @@ void RplidarEmulator::generate(core::Timestamp now, hal::soft::SerialTxSink& lin
   while (next_sample_at_ <= now) {
     const core::Timestamp t = next_sample_at_;
     const double raw_deg = rotor_angle_deg(t);
+    if (config_.scene) jitter_deg_ = rng_.normal(0.0, config_.scene->angular_jitter_deg);
     switch (format_) {
       case Format::express: add_express_sample(raw_deg, t, line); break;
       case Format::ultra: add_ultra_sample(raw_deg, t, line); break;
@@ -392,9 +438,10 @@ void RplidarEmulator::generate(core::Timestamp now, hal::soft::SerialTxSink& lin
 void RplidarEmulator::emit_node(double raw_deg, core::Timestamp t, hal::soft::SerialTxSink& line) {
   const bool start = raw_deg < prev_angle_deg_;
   prev_angle_deg_ = raw_deg;
-  const std::uint16_t mm = with_noise(range_mm(raw_deg));
+  const Echo e = sample_echo(raw_deg, t);
+  const std::uint16_t mm = with_noise(e.range_mm);
   const std::uint32_t q2 = std::min<std::uint32_t>(static_cast<std::uint32_t>(mm) * 4u, 0xFFFFu);
-  const std::uint8_t quality = mm > 0 ? 47 : 0;
+  const std::uint8_t quality = mm > 0 ? e.quality : 0;
   const std::uint32_t a = angle_q6(raw_deg);
   std::array<std::uint8_t, 5> node{};
   node[0] = static_cast<std::uint8_t>((quality << 2) | (start ? 0x01 : 0x02));
@@ -419,7 +466,7 @@ void RplidarEmulator::add_express_sample(double raw_deg, core::Timestamp t, hal:
   if (k == 0) put_u16(&capsule_[2], angle_q6(raw_deg) | (first_capsule_ ? 0x8000u : 0u));
   // Each sample carries an angle correction (q3 degrees, 6 bits): it was taken at raw − dθ.
   const std::uint32_t dtheta_q3 = static_cast<std::uint32_t>((k * 3) % 16);
-  const std::uint16_t mm = with_noise(range_mm(raw_deg - static_cast<double>(dtheta_q3) / 8.0));
+  const std::uint16_t mm = with_noise(sample_echo(raw_deg - static_cast<double>(dtheta_q3) / 8.0, t).range_mm);
   std::uint8_t* cabin = &capsule_[4 + (k / 2) * 5];
   put_u16(cabin + (k % 2) * 2, (static_cast<std::uint32_t>(mm) << 2) | ((dtheta_q3 >> 4) & 3u));
   if (k % 2 == 0) {
@@ -437,7 +484,7 @@ void RplidarEmulator::add_express_sample(double raw_deg, core::Timestamp t, hal:
 void RplidarEmulator::add_dense_sample(double raw_deg, core::Timestamp t, hal::soft::SerialTxSink& line) {
   const std::size_t k = capsule_samples_;
   if (k == 0) put_u16(&capsule_[2], angle_q6(raw_deg) | (first_capsule_ ? 0x8000u : 0u));
-  put_u16(&capsule_[4 + 2 * k], with_noise(range_mm(raw_deg)));
+  put_u16(&capsule_[4 + 2 * k], with_noise(sample_echo(raw_deg, t).range_mm));
   if (++capsule_samples_ == 40) {
     send_capsule(std::span<std::uint8_t>(capsule_.data(), 84), t + sample_period_, line);
     capsule_samples_ = 0;
@@ -448,8 +495,8 @@ void RplidarEmulator::add_dense_sample(double raw_deg, core::Timestamp t, hal::s
 void RplidarEmulator::add_ultra_sample(double raw_deg, core::Timestamp t, hal::soft::SerialTxSink& line) {
   // The beam direction depends on the distance it finds: a few fixed-point steps settle it.
   double beam_deg = raw_deg - optical_offset_deg(0.0);
-  for (int i = 0; i < 3; ++i) beam_deg = raw_deg - optical_offset_deg(range_mm(beam_deg).value_or(0.0));
-  const std::uint16_t mm = with_noise(range_mm(beam_deg));
+  for (int i = 0; i < 3; ++i) beam_deg = raw_deg - optical_offset_deg(echo(beam_deg, t).range_mm.value_or(0.0));
+  const std::uint16_t mm = with_noise(sample_echo(beam_deg, t).range_mm);
   // The last cabin's third sample is predicted from the next capsule's first: send it only now.
   if (capsule_samples_ == kUltraSamples) {
     send_ultra_capsule(mm, t, line);

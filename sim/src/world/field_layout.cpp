@@ -45,6 +45,29 @@ FieldWorld::FieldWorld(const FieldLayout& layout, std::uint64_t seed) : layout_(
   place_buildings(stream(seed, 4));
   place_trees(stream(seed, 5));
   build_buckets();
+  index_check_points();
+}
+
+void FieldWorld::index_check_points() {
+  target_cells_x_ = static_cast<int>(std::ceil(layout_.size_x_m / kTargetCell_m));
+  target_cells_y_ = static_cast<int>(std::ceil(layout_.size_y_m / kTargetCell_m));
+  target_cells_.assign(static_cast<std::size_t>(target_cells_x_) * static_cast<std::size_t>(target_cells_y_), 0);
+  const double half_m = 0.5 * kCheckTargetSide_m;
+  for (const CheckPoint& c : check_points_) {
+    for (const double dx : {-half_m, half_m}) {
+      for (const double dy : {-half_m, half_m}) {
+        const int i = std::clamp(static_cast<int>((c.p_world_m.x() + dx) / kTargetCell_m), 0, target_cells_x_ - 1);
+        const int j = std::clamp(static_cast<int>((c.p_world_m.y() + dy) / kTargetCell_m), 0, target_cells_y_ - 1);
+        target_cells_[static_cast<std::size_t>(j) * static_cast<std::size_t>(target_cells_x_) + static_cast<std::size_t>(i)] = 1;
+      }
+    }
+  }
+}
+
+bool FieldWorld::near_check_point(double x_m, double y_m) const {
+  const int i = std::clamp(static_cast<int>(x_m / kTargetCell_m), 0, target_cells_x_ - 1);
+  const int j = std::clamp(static_cast<int>(y_m / kTargetCell_m), 0, target_cells_y_ - 1);
+  return target_cells_[static_cast<std::size_t>(j) * static_cast<std::size_t>(target_cells_x_) + static_cast<std::size_t>(i)] != 0;
 }
 
 void FieldWorld::build_terrain(std::uint64_t seed) {

@@ -73,7 +73,9 @@ bool FieldWorld::terrain_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
     const double dh_dx = ((h10 - h00) + k * fy) / g, dh_dy = ((h01 - h00) + k * fx) / g;
     hit.t = t_a + s;
     hit.normal = Eigen::Vector3d(-dh_dx, -dh_dy, 1.0).normalized();
-    hit.albedo = ground_albedo(o.x() + hit.t * d.x(), o.y() + hit.t * d.y());
+    const GroundSurface surface = ground_surface(o.x() + hit.t * d.x(), o.y() + hit.t * d.y());
+    hit.albedo = surface.albedo;
+    hit.material = surface.material;
     found = true;
     return true;
   });
@@ -91,6 +93,7 @@ bool FieldWorld::hit_building(const FieldBuilding& b, const Eigen::Vector3d& o, 
   hit.albedo = std::clamp(roof ? b.roof_albedo + 0.04 * texture_.value(p.x() * 1.5 + 700.0, p.y() * 1.5)
                                : b.wall_albedo + 0.03 * texture_.value(p.x() + p.y() + 900.0, p.z() * 2.0),
                           0.0, 1.0);
+  hit.material = roof ? (b.roof_albedo < 0.2 ? Material::roof_tile : Material::roof) : Material::wall;
   return true;
 }
 
@@ -104,13 +107,14 @@ bool FieldWorld::hit_tree(const FieldTree& tree, const Eigen::Vector3d& o, const
                                                          tree.ground_z_m - 0.3, tree.crown_centre_z_m,
                                                          crown_hit ? crown.t : t_max, trunk);
   if (trunk_hit) {
-    hit = {trunk.t, trunk.normal, 0.2};
+    hit = {trunk.t, trunk.normal, 0.2, Material::bark};
     return true;
   }
   if (!crown_hit) return false;
   const Eigen::Vector3d p = o + crown.t * d;
   hit = {crown.t, crown.normal,
-         std::clamp(tree.crown_albedo + 0.05 * texture_.value(p.x() * 2.0 + 500.0, p.y() * 2.0 + p.z() * 2.0), 0.0, 1.0)};
+         std::clamp(tree.crown_albedo + 0.05 * texture_.value(p.x() * 2.0 + 500.0, p.y() * 2.0 + p.z() * 2.0), 0.0, 1.0),
+         Material::foliage};
   return true;
 }
 
@@ -147,13 +151,20 @@ std::optional<RayHit> FieldWorld::raycast(const Eigen::Vector3d& origin_world_m,
   ObjectHit hit{};
   const bool object = object_hit(origin_world_m, unit_direction_world, t_begin, t_end, hit);
   ObjectHit ground{};
-  if (terrain_hit(origin_world_m, unit_direction_world, t_begin, object ? hit.t : t_end, ground) &&
+  // The terrain lies below its highest node: a descending ray need not walk the cells above it.
+  double t_ground_begin = t_begin;
+  if (unit_direction_world.z() < 0.0) {
+    t_ground_begin = std::max(t_begin, (terrain_max_m_ - origin_world_m.z()) / unit_direction_world.z());
+  }
+  const double t_ground_end = object ? hit.t : t_end;
+  if (t_ground_begin <= t_ground_end &&
+      terrain_hit(origin_world_m, unit_direction_world, t_ground_begin, t_ground_end, ground) &&
       (!object || ground.t < hit.t)) {
     hit = ground;
   } else if (!object) {
     return std::nullopt;
   }
-  return RayHit{hit.t, hit.normal, hit.albedo};
+  return RayHit{hit.t, hit.normal, hit.albedo, hit.material};
 }
 
 bool FieldWorld::inside_free_space(const Eigen::Vector3d& p) const {

@@ -350,7 +350,7 @@ std::optional<RayHit> MineWorld::raycast(const Eigen::Vector3d& origin_world_m, 
   if (!cell || inside_support(cells_[*cell], to_local(cells_[*cell], origin_world_m))) return std::nullopt;
   TraceHit hit;
   if (!trace(*cell, origin_world_m, unit_direction_world, 1.0, max_range_m, hit)) return std::nullopt;
-  return RayHit{hit.t, normal_world(hit), albedo(hit)};
+  return RayHit{hit.t, normal_world(hit), albedo(hit), Material::unknown};
 }
 
 }  // namespace strata::sim::world

@@ -52,7 +52,7 @@ std::optional<RayHit> RoomWorld::raycast(const Eigen::Vector3d& o, const Eigen::
   } else {
     albedo = 0.60 + 0.10 * texture_.value((p.x() + p.y()) * 3.0 + 200.0, p.z() * 3.0);
   }
-  return RayHit{best.t, best.normal, std::clamp(albedo, 0.0, 1.0)};
+  return RayHit{best.t, best.normal, std::clamp(albedo, 0.0, 1.0), Material::unknown};
 }
 
 }  // namespace strata::sim::world

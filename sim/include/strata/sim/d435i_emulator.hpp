@@ -17,15 +17,21 @@
 //    EEPROM), both in the firmware's format with valid CRC-32s (the IMU table laid out as Intel's
 //    rs-imu-calibration tool writes it: 0xFF fill, extrinsics left invalid); other opcodes answer −1.
 //    With require_commit the bulk endpoint stays silent until a commit.
+//  * Scene mode (D435iEmulatorConfig::scene): the depth frames are rendered from a World at the depth
+//    camera's pose on a Trajectory and pass through the D435i error model (D435iScene); the IMU follows
+//    the trajectory through its own mount.
 //  * Calibration: the IMU reports carry the scale and bias errors of `imu_errors` (raw = (true + b) ⊘ s,
 //    per depth-frame axis) and the EEPROM holds S = diag(s) and b, so that S·raw − b gives back the truth.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include "strata/core/random.hpp"
 #include "strata/hal/soft/soft_hid_device.hpp"
 #include "strata/hal/soft/soft_usb_device.hpp"
+#include "strata/sim/sensor_mount.hpp"
 
 namespace strata::sim {
 
@@ -55,6 +61,31 @@ struct D435iDepthOptics {
 enum class D435iTable : std::uint8_t { depth_coefficients, imu_eeprom };
 enum class D435iTableFault : std::uint8_t { none, bad_crc, wrong_type, short_read, blank };
 
+// Scene mode. A frame captured at t (its PTS; the exposure is taken as instantaneous) is rendered at
+// T_world_depth = T_world_body(t + offset) ∘ T_body_depth with the rectified intrinsics the coefficients
+// table advertises for the stream's resolution, then:
+//  * RMS depth error σ_z = z² · subpixel_rms_px / (f_px · baseline_m), Intel's formula ("Tuning depth
+//    cameras for best performance", RealSense D400 whitepaper); 0.08 px is its typical subpixel figure;
+//  * invalid (0): z < min_depth_m or z > max_depth_m; albedo < dark_albedo_per_m2 · z² (the projector's
+//    and the scene's returns fall with z², so dark surfaces fail first far away); depth discontinuities
+//    (the farther side of a jump: a 4-neighbour nearer by more than edge_jump_fraction · z);
+//    and the left-edge band the right imager does not see: column u < f_px · baseline_m / z (Intel's
+//    invalid-band width, same whitepaper).
+// The IMU's truth is the specific force and rate at imu_mount, whose axes are those the emulator's IMU
+// values use everywhere (the depth frame's, stored in IMU axes by diag(−1, 1, −1) in the reports).
+struct D435iScene {
+  SceneRef scene;  // both set
+  SensorMount depth_mount;  // sensor frame: the depth optical frame (x right, y down, z forward)
+  SensorMount imu_mount;
+  Eigen::Vector3d gravity_world_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.80665);
+  double subpixel_rms_px = 0.08;
+  // The issue's 0.3–10 m (the D435 datasheet gives a Min-Z of about 0.28 m at 1280 × 720).
+  double min_depth_m = 0.3, max_depth_m = 10.0;
+  double dark_albedo_per_m2 = 0.0015;
+  double edge_jump_fraction = 0.05;
+  bool left_band = true;
+};
+
 struct D435iEmulatorConfig {
   D435iVec3 specific_force{0.0, -9.80665, 0.0};  // m/s², depth frame (level, still: reaction to gravity)
   D435iVec3 angular_rate{0.0, 0.0, 0.0};         // rad/s, depth frame
@@ -71,6 +102,7 @@ struct D435iEmulatorConfig {
   bool require_commit = false;
   std::uint32_t depth_units_um = 1000;
   D435iDepthOptics optics;
+  std::optional<D435iScene> scene;  // instead of the plane and box, and the constant IMU values
 };
 
 class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::UsbEmulator {
@@ -124,8 +156,21 @@ class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::Usb
   bool depth_halted() const { return halted_; }
   std::uint64_t hwm_commands() const { return hwm_commands_; }
   std::size_t depth_payload_bytes() const { return kDepthHeaderBytes + std::size_t{config_.width} * config_.height * 2; }
-  // Expected depth (mm) of the scene at pixel (u, v).
+  // Expected depth (mm) of the plane-and-box scene at pixel (u, v).
   std::uint16_t scene_depth_mm(std::uint16_t u, std::uint16_t v) const;
+
+  // Scene mode: the rectified intrinsics of the stream, the depth camera's and the IMU's truth at time
+  // t, and the noiseless depth (m, 0 where nothing was hit) of the last frame sent, captured at
+  // last_frame_time().
+  world::PinholeIntrinsics depth_intrinsics() const;
+  bool scene_mode() const { return config_.scene.has_value(); }
+  Eigen::Isometry3d T_world_depth(core::Timestamp t) const;
+  ImuTruth imu_truth(core::Timestamp t) const;  // depth-frame axes, before biases, noise and errors
+  std::span<const float> last_truth_depth_m() const { return truth_depth_m_; }
+  core::Timestamp last_frame_time() const { return last_frame_time_; }
+  // The depth path alone: renders the frame captured at t and writes its W·H Z16 pixels (the error
+  // model applied) to out. Scene mode only.
+  core::Status render_scene_frame(core::Timestamp t, std::span<std::uint8_t> z16_out);
 
  private:
   struct Feature {
@@ -139,6 +184,7 @@ class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::Usb
     core::Timestamp next{};
   };
   std::uint32_t counter_at(core::Timestamp t) const;
+  double depth_noise(double sigma_m);
   void emit(int index, core::Timestamp t, hal::soft::HidReportSink& sink);
 
   D435iEmulatorConfig config_;
@@ -168,6 +214,13 @@ class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::Usb
   bool halted_ = false, frozen_ = false;
   std::uint64_t commits_ = 0, halt_clears_ = 0;
   D435iTableFault table_faults_[2]{};
+  // Scene mode: the rendered truth, and the noise source of the depth path (its own sequence).
+  std::vector<float> truth_depth_m_, truth_albedo_;
+  std::vector<float> normal_table_;
+  core::Rng depth_rng_;
+  std::uint64_t noise_bits_ = 0;
+  int noise_draws_left_ = 0;
+  core::Timestamp last_frame_time_{};
   bool clear_depth_halt(std::uint16_t endpoint);  // false: not an endpoint of this device
   void run_hwm(std::span<const std::uint8_t> cmd);
   // Writes the table's answer after the opcode echo; returns its length (fault applied).

@@ -1,8 +1,12 @@
 #pragma once
 // A DroneCAN camera gimbal node on the software CAN bus: NodeStatus once a second, 
 // camera_gimbal.Status (multi-frame, with a diagonal covariance tail) at 50 Hz, and it follows
-// AngularCommand orientations (fixed or body frame; the vehicle is taken as level and facing north,
-// so both mean the same) with a first-order lag along the great arc towards the target. The
+// AngularCommand orientations with a first-order lag along the great arc towards the target. The
+// camera's frame is FRD-like (x along the optical axis) and its attitude is reported in the body frame
+// (FRD). A body-frame command (mode 2) lags in the body frame; a fixed-frame command (mode 1, NED) is
+// held in NED, its lag running there and the vehicle's motion compensated: with a trajectory set
+// (its body FLU in ENU, time = the emulator's clock) the body-frame attitude then follows the vehicle;
+// without one the vehicle is level and facing north, where the two frames coincide. The
 // reported attitude carries a small seeded jitter; truth_at() gives the noiseless truth. Fault hooks:
 // stop the heartbeat, corrupt the CRC of the next Status transfers. Its framing, CRC and float16
 // code are written independently of the driver's.
@@ -12,6 +16,7 @@
 #include "strata/core/ring_buffer.hpp"
 #include "strata/core/time.hpp"
 #include "strata/hal/soft/soft_can_bus.hpp"
+#include "strata/sim/trajectory.hpp"
 
 namespace strata::sim {
 
@@ -27,8 +32,9 @@ struct GimbalEmulatorConfig {
   double time_constant_s = 0.15;   // first-order attitude lag
   double jitter_deg = 0.05;        // 1-sigma per axis on the reported attitude
   int covariance_entries = 3;      // 0, 1, 3 or 9 float16s in the Status tail
-  GimbalQuaternion initial;        // level, looking forward
+  GimbalQuaternion initial;        // level, looking forward (body frame)
   std::uint64_t seed = 1;
+  const Trajectory* trajectory = nullptr;  // the vehicle carrying the gimbal; must outlive the emulator
 };
 
 class DroneCanGimbalEmulator final : public hal::soft::CanNodeEmulator {
@@ -51,10 +57,13 @@ class DroneCanGimbalEmulator final : public hal::soft::CanNodeEmulator {
   std::uint64_t command_errors() const { return command_errors_; }  // bad CRC, toggle or layout
 
  private:
-  struct Segment {  // from `start` the attitude moves from `from` towards `target`
+  struct Segment {  // from `start` the attitude moves from `from` towards `target`, both in the
+                   // body frame or, for a fixed-frame command, in NED
     core::Timestamp start;
     GimbalQuaternion from, target;
+    bool fixed_frame = false;
   };
+  GimbalQuaternion q_ned_body(core::Timestamp t) const;  // the vehicle's attitude (FRD in NED)
   void emit_status(core::Timestamp t, hal::soft::CanFrameSink& bus);
   void emit_heartbeat(core::Timestamp t, hal::soft::CanFrameSink& bus);
   void emit_transfer(std::uint16_t data_type_id, std::uint64_t signature, const std::uint8_t* payload,

@@ -4,7 +4,8 @@
 // GET_ACC_BOARD_FLAG, STOP, RESET, SET_MOTOR_PWM, SCAN/FORCE_SCAN (standard nodes) and EXPRESS_SCAN in
 // any reported mode (legacy express, ultra or dense capsules), spins its motor up after DTR is
 // deasserted, turns at a speed that follows the commanded PWM duty, and ray-casts its ranges against
-// a Room from a fixed pose, with seeded Gaussian range noise. Its byte encoding is written here from
+// a Room from a fixed pose, with seeded Gaussian range noise; or, in scene mode, ray-casts a 3-D World
+// from its mounting on a Trajectory (see RplidarScene). Its byte encoding is written here from
 // the protocol notes and Slamtec's SDK, independently of the driver's decoder.
 //
 // Angles: the device's angle grows clockwise seen from above (as the real unit's); a sample at angle
@@ -20,6 +21,7 @@
 #include "strata/core/time.hpp"
 #include "strata/hal/soft/soft_serial_port.hpp"
 #include "strata/sim/room.hpp"
+#include "strata/sim/sensor_mount.hpp"
 
 namespace strata::sim {
 
@@ -38,12 +40,28 @@ std::span<const RplidarModeSpec> rplidar_scan_modes(RplidarModel model);
 // The mode id each model reports as typical: Sensitivity on both.
 std::uint16_t rplidar_typical_mode(RplidarModel model);
 
+// Scene mode: each sample's beam leaves the scanner's origin at the sample's own time t (the emulator's
+// clock, seconds since its zero, plus the mount's time offset, is the trajectory's time), in the scan
+// plane at the vehicle's full attitude then. Sensor frame: z up along the rotor axis, device angle θ
+// clockwise from +x seen from above, so the beam points along (cos θ, −sin θ, 0).
+// Return model (ours; the A2 datasheet gives only 0.15–12 m): the echo's strength is
+// s = albedo · cos(incidence) · (max_range_m / r)² / min_signal; no return where s < 1 (a surface of
+// albedo min_signal at normal incidence is seen out to max_range_m, a darker one less far), nor
+// below min_range_m or beyond max_range_m. quality = clamp(15 + 8 · log2 s, 1, 63).
+struct RplidarScene {
+  SceneRef scene;  // both set
+  SensorMount mount;
+  double min_range_m = 0.15;         // A2 datasheet
+  double angular_jitter_deg = 0.05;  // 1σ per sample, around the encoder angle
+  double min_signal = 0.1;
+};
+
 struct RplidarEmulatorConfig {
   RplidarModel model = RplidarModel::a2m8;
   Room room{};
   Pose2d pose{2.0, 2.0, 0.0};
   double range_noise_mm = 5.0;  // standard deviation
-  double max_range_m = 12.0;
+  double max_range_m = 12.0;  // A2 datasheet (both modes)
   double rotation_hz = 10.0;  // at the power-on PWM duty, kNominalPwm
   // The A2's accessory board: GET_ACC_BOARD_FLAG reports PWM motor control and SET_MOTOR_PWM sets
   // the speed. Without it the flag is 0, SET_MOTOR_PWM is ignored and only DTR starts the motor.
@@ -54,6 +72,16 @@ struct RplidarEmulatorConfig {
   core::Duration reboot_time = core::Duration::milliseconds(500);
   bool reset_clears_error = true;
   std::uint64_t seed = 1;
+  std::optional<RplidarScene> scene;  // instead of room and pose when set
+};
+
+// The noiseless truth of one beam (scene mode): where it left from and what it met.
+struct RplidarBeamTruth {
+  Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d direction_world = Eigen::Vector3d::UnitX();
+  std::optional<world::RayHit> hit;  // within max_range_m, before the return model
+  double range_m = 0.0;              // reported before noise: 0 when there is no return
+  std::uint8_t quality = 0;
 };
 
 struct RplidarEmulatorCounters {
@@ -88,6 +116,12 @@ class RplidarEmulator final : public hal::soft::SerialEmulator {
   bool scanning() const { return format_ != Format::none; }
   const RplidarEmulatorCounters& counters() const { return counters_; }
   std::uint8_t model_byte() const { return config_.model == RplidarModel::a2m8 ? 0x28 : 0x2C; }
+  // Scene mode: the beam at device angle angle_deg at time t, and the last sample's beam (its true
+  // angle, jitter included).
+  RplidarBeamTruth beam_truth(core::Timestamp t, double angle_deg) const;
+  RplidarBeamTruth beam_truth(const Eigen::Isometry3d& T_world_sensor, double angle_deg) const;
+  const RplidarBeamTruth& last_beam() const { return last_beam_; }
+  bool scene_mode() const { return config_.scene.has_value(); }
 
   static constexpr std::uint16_t kStandardUsPerSample = 500;
   static constexpr std::uint16_t kExpressUsPerSample = 250;
@@ -110,7 +144,14 @@ class RplidarEmulator final : public hal::soft::SerialEmulator {
   void add_ultra_sample(double raw_deg, core::Timestamp t, hal::soft::SerialTxSink& line);
   void send_ultra_capsule(std::uint16_t next_first_mm, core::Timestamp t, hal::soft::SerialTxSink& line);
   void send_capsule(std::span<std::uint8_t> capsule, core::Timestamp t, hal::soft::SerialTxSink& line);
-  std::optional<double> range_mm(double angle_deg) const;
+  // Range (mm) and quality of a beam at device angle angle_deg at time t (plus this sample's jitter in
+  // scene mode); no range: no return.
+  struct Echo {
+    std::optional<double> range_mm;
+    std::uint8_t quality = 0;
+  };
+  Echo echo(double angle_deg, core::Timestamp t);
+  Echo sample_echo(double angle_deg, core::Timestamp t);  // echo(), its beam kept as last_beam_
   std::uint16_t with_noise(std::optional<double> range_mm);
 
   RplidarEmulatorConfig config_;
@@ -146,6 +187,13 @@ class RplidarEmulator final : public hal::soft::SerialEmulator {
   std::size_t capsule_samples_ = 0;
   std::array<std::uint16_t, 96> ultra_mm_{};  // a capsule's distances, encoded once the next one starts
   RplidarEmulatorCounters counters_;
+  double jitter_deg_ = 0.0;  // this sample's (scene mode)
+  // The sensor's pose at pose_time_ (scene mode): a sample's beams (the ultra modes' fixed-point steps)
+  // share it.
+  const Eigen::Isometry3d& pose_at(core::Timestamp t);
+  core::Timestamp pose_time_{-1};
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  RplidarBeamTruth last_beam_;
 };
 
 }  // namespace strata::sim

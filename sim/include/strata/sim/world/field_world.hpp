@@ -69,8 +69,14 @@ class FieldWorld final : public World {
   // Bare terrain (buildings and trees excluded) inside the area.
   std::optional<double> ground_height_m(double x_m, double y_m) const override;
 
-  // Albedo of the terrain's surface at (x, y): roads, markings, targets, parcels.
-  double ground_albedo(double x_m, double y_m) const;
+  // Albedo and material of the terrain's surface at (x, y): roads, markings, targets, parcels (a
+  // parcel is green crop or bare soil, chosen from the seeded texture).
+  struct GroundSurface {
+    double albedo = 0.0;
+    Material material = Material::grass;
+  };
+  GroundSurface ground_surface(double x_m, double y_m) const;
+  double ground_albedo(double x_m, double y_m) const { return ground_surface(x_m, y_m).albedo; }
 
   const FieldLayout& layout() const { return layout_; }
   std::span<const FieldBuilding> buildings() const { return buildings_; }
@@ -88,8 +94,10 @@ class FieldWorld final : public World {
     double t;
     Eigen::Vector3d normal;
     double albedo;
+    Material material;
   };
   static constexpr double kBucket_m = 25.0;
+  static constexpr double kTargetCell_m = 5.0;
   static constexpr double kParcel_m = 50.0;
   static constexpr std::uint32_t kTreeFlag = 0x80000000u;
 
@@ -99,6 +107,8 @@ class FieldWorld final : public World {
   void place_buildings(std::uint64_t seed);
   void place_trees(std::uint64_t seed);
   void build_buckets();
+  void index_check_points();
+  bool near_check_point(double x_m, double y_m) const;  // in a kTargetCell_m cell a target touches
 
   double terrain_height(double x_m, double y_m) const;  // (x, y) inside the area
   bool near_road(double x_m, double y_m, double margin_m) const;
@@ -124,6 +134,8 @@ class FieldWorld final : public World {
   std::vector<FieldBuilding> buildings_;
   std::vector<FieldTree> trees_;
   std::vector<CheckPoint> check_points_;
+  int target_cells_x_ = 0, target_cells_y_ = 0;
+  std::vector<std::uint8_t> target_cells_;  // row-major flags, so that most ground lookups skip the targets
   int buckets_x_ = 0, buckets_y_ = 0;
   std::vector<std::uint32_t> bucket_begin_;  // CSR over bucket_items_, buckets row-major
   std::vector<std::uint32_t> bucket_items_;  // building index, or tree index | kTreeFlag

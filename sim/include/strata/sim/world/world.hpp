@@ -12,10 +12,16 @@
 
 namespace strata::sim::world {
 
+// What a surface is made of, for the colour cameras (worlds that do not say leave it unknown: grey).
+enum class Material : std::uint8_t {
+  unknown, asphalt, marking, grass, crop, bare_soil, target_white, target_black, roof_tile, roof, wall, foliage, bark
+};
+
 struct RayHit {
   double range_m = 0.0;                                     // along the unit direction
   Eigen::Vector3d normal_world = Eigen::Vector3d::UnitZ();  // unit, facing the free space the ray came from
   double albedo = 0.0;                                      // diffuse reflectance in [0, 1]
+  Material material = Material::unknown;
 };
 
 // Pinhole camera without distortion; pixel (c, r) looks along ((c - cx)/fx, (r - cy)/fy, 1).
