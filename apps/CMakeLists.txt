@@ -24,6 +24,7 @@ strata_add_module(apps
     src/daemon.cpp
     src/device_io.cpp
     src/device_registry.cpp
+    src/mount_config.cpp
     src/devices/bmi055_device.cpp
     src/devices/d435i_device.cpp
     src/devices/gimbal_device.cpp
@@ -38,6 +39,8 @@ strata_add_module(apps
     src/replay_session.cpp
     src/progress_bar.cpp
     src/run_summary_json.cpp
+    src/sim/sim_scenario.cpp
+    src/sim/truth_task.cpp
     src/sd_notify.cpp
   DEPS strata::rtos_sim strata::sim strata::drivers strata::hal strata::core yaml-cpp)
 target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
@@ -47,7 +50,7 @@ target_link_libraries(stratad PRIVATE strata::apps)
 
 add_executable(strata strata/main.cpp strata/commands.cpp strata/cmd_version.cpp strata/cmd_config.cpp
                       strata/cmd_run.cpp strata/cmd_devsim.cpp strata/cmd_probe.cpp strata/cmd_eval.cpp
-                      strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_replay.cpp strata/cmd_info.cpp strata/cmd_export.cpp)
+                      strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_replay.cpp strata/cmd_sim.cpp strata/cmd_info.cpp strata/cmd_export.cpp)
 target_link_libraries(strata PRIVATE strata::apps strata::estimator strata::mapper)
 
 install(TARGETS stratad strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -154,6 +154,21 @@ core::InitStatus read_record(const ConfigReader& r, const YAML::Node& node, cons
   return core::Ok{};
 }
 
+core::InitStatus read_scenario(const ConfigReader& r, const YAML::Node& node, Backend backend, ScenarioConfig& out) {
+  if (!node) return core::Ok{};
+  if (backend != Backend::sim) return r.error(node, "", "only with backend: sim");
+  if (!node.IsMap()) return r.error(node, "", "expected a mapping with 'world' (e.g. sim: {world: mine, flight: roadway})");
+  STRATA_CHECK(r.only_keys(node, {"world", "flight"}));
+  STRATA_TRY(world, r.string_or(node, "world", ""));
+  if (world != "mine" && world != "field" && world != "room") {
+    return r.error(node["world"], "world", "must be 'mine', 'field' or 'room', got '" + world + "'");
+  }
+  STRATA_TRY(flight, r.string_or(node, "flight", ""));
+  out.world = world;
+  out.flight = flight;  // checked against the world's flights when the scenario is built
+  return core::Ok{};
+}
+
 core::InitStatus read_replay(const ConfigReader& r, const YAML::Node& node, Backend backend, ReplayConfig& out) {
   if (backend != Backend::replay) {
     if (node) return r.error(node, "", "only with backend: replay");
@@ -217,7 +232,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
   const ConfigReader r(source, "");
   if (!root || root.IsNull()) return InitError{ErrorCode::config_error, "config " + source.string() + ": file is empty"};
   try {
-    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record", "replay"}));
+    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record", "replay", "sim"}));
     DaemonConfig config;
     config.source = source;
     STRATA_TRY(backend, r.string_or(root, "backend", "sim"));
@@ -241,6 +256,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
     }
     STRATA_CHECK(read_record(ConfigReader(source, "record"), root["record"], config.output_dir, config.record));
     STRATA_CHECK(read_replay(ConfigReader(source, "replay"), root["replay"], config.backend, config.replay));
+    STRATA_CHECK(read_scenario(ConfigReader(source, "sim"), root["sim"], config.backend, config.sim));
     STRATA_CHECK(read_devices(source, root["devices"], config.devices));
     return config;
   } catch (const YAML::Exception& e) {

@@ -13,6 +13,8 @@
 #include "strata/apps/health_task.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/apps/replay_session.hpp"
+#include "strata/apps/sim_scenario.hpp"
+#include "strata/apps/truth_task.hpp"
 #include "strata/apps/run_summary_json.hpp"
 #include "strata/apps/sd_notify.hpp"
 #include "strata/core/alloc_guard.hpp"
@@ -37,6 +39,9 @@ constexpr Duration kHealthModelledCost = Duration::microseconds(40);
 constexpr int kRecorderPriority = 0;
 constexpr Duration kRecorderPeriod = Duration::milliseconds(20);
 constexpr Duration kRecorderModelledCost = Duration::microseconds(500);
+// Simulation only: the truth poses go to the log beside the sensors, below them.
+constexpr int kTruthPriority = 1;
+constexpr Duration kTruthModelledCost = Duration::microseconds(5);
 
 void sleep_for(Duration d) {
   timespec ts{static_cast<time_t>(d.ns / 1'000'000'000), static_cast<long>(d.ns % 1'000'000'000)};
@@ -58,6 +63,8 @@ struct Daemon::Impl {
   std::unique_ptr<HealthTask> health;
   std::unique_ptr<Recorder> recorder;  // with `record:` only
   std::unique_ptr<ReplaySession> replay;  // backend: replay only
+  std::unique_ptr<SimScenario> scenario;  // sim backend with `sim:` only
+  std::unique_ptr<TruthTask> truth;       // with `sim:` and `record:`
   int health_fd = -1;
 
   ~Impl() {
@@ -98,7 +105,14 @@ core::InitStatus Daemon::Impl::init() {
   }
 
   if (config.record.enabled()) recorder = std::make_unique<Recorder>(config.record);
-  const DeviceContext context{config.backend, &clock(), config.run.seed, config.source, recorder.get(), replay.get()};
+  if (config.sim.enabled()) {
+    STRATA_TRY(built, SimScenario::create(config.sim, config.run.seed));
+    scenario = std::move(built);
+    // Without a duration the run flies the whole flight.
+    if (config.run.duration.ns == 0) config.run.duration = Duration::from_seconds(scenario->duration_s());
+  }
+  const DeviceContext context{config.backend, &clock(),      config.run.seed, config.source,
+                              recorder.get(),  replay.get(), scenario.get()};
   for (const DeviceConfig& d : config.devices) {
     STRATA_TRY(device, make_device(d, context));
     STRATA_CHECK(device->register_tasks(*executive));
@@ -125,6 +139,11 @@ core::InitStatus Daemon::Impl::init() {
     return executive->add_task(spec);
   };
   STRATA_CHECK(add_task(health.get(), health_period, kHealthPriority, kHealthModelledCost));
+  if (recorder && scenario) {
+    STRATA_TRY(task, TruthTask::attach(*scenario, *recorder));
+    truth = std::move(task);
+    STRATA_CHECK(add_task(truth.get(), TruthTask::kPeriod, kTruthPriority, kTruthModelledCost));
+  }
   if (recorder) {
     STRATA_CHECK(recorder->open());
     STRATA_CHECK(add_task(recorder.get(), kRecorderPeriod, kRecorderPriority, kRecorderModelledCost));

@@ -3,6 +3,8 @@
 #include <atomic>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mount_config.hpp"
+#include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/drivers/bmi055/driver.hpp"
@@ -171,7 +173,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
   STRATA_CHECK(r.only_keys(s, {"bus", "accel_path", "gyro_path", "accel_address", "gyro_address", "spi_speed_hz",
-                               "drdy_chip", "drdy_line", "gyro_drdy_chip", "gyro_drdy_line", "period_ms"}));
+                               "drdy_chip", "drdy_line", "gyro_drdy_chip", "gyro_drdy_line", "period_ms", "mount"}));
   STRATA_TRY(bus, r.string_or(s, "bus", "spi"));
   if (bus != "spi" && bus != "i2c") return r.error(s["bus"], "bus", "must be 'spi' or 'i2c', got '" + bus + "'");
   const bool spi = bus == "spi";
@@ -216,6 +218,15 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
     sim::Bmi055EmulatorConfig emulator_config;
     emulator_config.seed = context.seed;
     emulator_config.power_on = context.clock->now();
+    if (context.scenario) {
+      // At the body origin, aligned with it, by default.
+      STRATA_TRY(mount, read_mount(r, s, sim::SensorMount{}));
+      sim::Bmi055Motion& motion = emulator_config.motion;
+      motion.trajectory = &context.scenario->trajectory();
+      motion.q_body_sensor = mount.q_body_sensor;
+      motion.p_body_sensor_m = mount.p_body_sensor_m;
+      motion.time_offset_s = mount.time_offset_s;
+    }
     hw.emulator = std::make_unique<sim::Bmi055Emulator>(emulator_config);
     const core::Clock& clock = *context.clock;
     const std::string accel_name = accel_path.empty() ? "sim:" + config.name + ".accel" : accel_path;

@@ -6,6 +6,8 @@
 #include <thread>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mount_config.hpp"
+#include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/core/buffer_pool.hpp"
@@ -216,7 +218,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
                                                                    const DeviceContext& context) {
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
-  STRATA_CHECK(r.only_keys(s, {"width", "height", "fps", "accel_rate_hz", "gyro_rate_hz", "serial"}));
+  STRATA_CHECK(r.only_keys(s, {"width", "height", "fps", "accel_rate_hz", "gyro_rate_hz", "serial", "mount"}));
   STRATA_TRY(width, r.integer_or(s, "width", 848, 256, 1280));
   STRATA_TRY(height, r.integer_or(s, "height", 480, 144, 720));
   STRATA_TRY(fps, r.integer_or(s, "fps", 30, 6, 90));
@@ -253,6 +255,21 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
     emulator_config.fps = depth_config.fps;
     emulator_config.seed = context.seed;
     emulator_config.require_commit = true;
+    if (context.scenario) {
+      // Looking forward from the nose by default; `mount` places the depth optical frame (x right,
+      // y down, z forward), and the IMU sits beside it with the same axes (the module's IMU values
+      // are reported in the depth frame's axes).
+      sim::SensorMount nose;
+      nose.q_body_sensor = q_body_forward_optical();
+      nose.p_body_sensor_m = Eigen::Vector3d(0.15, 0.0, 0.0);
+      STRATA_TRY(mount, read_mount(r, s, nose));
+      sim::D435iScene scene;
+      scene.scene = {&context.scenario->world(), &context.scenario->trajectory()};
+      scene.depth_mount = mount;
+      scene.imu_mount = mount;
+      scene.imu_mount.p_body_sensor_m += mount.q_body_sensor * Eigen::Vector3d(-0.0107, 0.0, 0.0);  // the D435i's IMU offset
+      emulator_config.scene = scene;
+    }
     parts.emulator = std::make_unique<sim::D435iEmulator>(emulator_config);
     parts.hid = std::make_unique<hal::soft::SoftHidDevice>("sim:" + config.name + ".hid", *context.clock, *parts.emulator);
     parts.usb = std::make_unique<hal::soft::SoftUsbDevice>("sim:" + config.name + ".usb", *context.clock, *parts.emulator);

@@ -4,6 +4,9 @@
 #include <atomic>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mount_config.hpp"
+#include "strata/apps/sim_scenario.hpp"
+#include "strata/sim/world_camera.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/core/buffer_pool.hpp"
@@ -101,7 +104,9 @@ class FrameConsumer final : public core::Task {
 
 struct SimParts {
   std::unique_ptr<sim::DroneCanGimbalEmulator> gimbal;
-  std::unique_ptr<sim::TestPatternCamera> camera;
+  std::unique_ptr<sim::TestPatternCamera> camera;       // without a scenario
+  std::unique_ptr<sim::WorldCamera> world_camera;       // with one
+  hal::soft::VideoEmulator& video() { return world_camera ? static_cast<hal::soft::VideoEmulator&>(*world_camera) : *camera; }
 };
 
 class GimbalDevice final : public DeviceRuntime {
@@ -216,7 +221,10 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
                                                                     const DeviceContext& context) {
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
-  STRATA_CHECK(r.only_keys(s, {"can", "video", "width", "height", "fps", "gimbal_node", "local_node", "pitch_deg"}));
+  STRATA_CHECK(r.only_keys(s, {"can", "video", "width", "height", "fps", "gimbal_node", "local_node", "pitch_deg",
+                               "focal_px", "mount"}));
+  // Sim only: the emulated camera's focal length (OpenREALM's camera: 1500 px at 1920 wide).
+  STRATA_TRY(focal_px, r.number_or(s, "focal_px", 0.0, 0.0, 1e5));
   STRATA_TRY(width, r.integer_or(s, "width", 1920, 16, 8192));
   STRATA_TRY(height, r.integer_or(s, "height", 1080, 16, 8192));
   STRATA_TRY(fps, r.integer_or(s, "fps", 2, 1, 120));
@@ -258,11 +266,31 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
     sim::GimbalEmulatorConfig gimbal_config;
     gimbal_config.node_id = driver_config.gimbal_node_id;
     gimbal_config.seed = context.seed;
-    parts.gimbal = std::make_unique<sim::DroneCanGimbalEmulator>(gimbal_config);
-    parts.camera = std::make_unique<sim::TestPatternCamera>(format);
+    if (context.scenario) {
+      // Under the body by default; the camera renders the world at the gimbal's lagged attitude.
+      sim::SensorMount below;
+      below.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, -0.1);
+      STRATA_TRY(mount, read_mount(r, s, below));
+      gimbal_config.trajectory = &context.scenario->trajectory();
+      parts.gimbal = std::make_unique<sim::DroneCanGimbalEmulator>(gimbal_config);
+      sim::WorldCameraConfig camera_config;
+      camera_config.scene = {&context.scenario->world(), &context.scenario->trajectory()};
+      camera_config.gimbal_mount = mount;
+      sim::WorldCameraIntrinsics& k = camera_config.intrinsics;
+      k.width_px = static_cast<int>(width);
+      k.height_px = static_cast<int>(height);
+      k.fx = k.fy = focal_px > 0.0 ? focal_px : 1500.0 * static_cast<double>(width) / 1920.0;
+      k.cx = (static_cast<double>(width) - 1.0) / 2.0;
+      k.cy = (static_cast<double>(height) - 1.0) / 2.0;
+      camera_config.fps = static_cast<std::uint32_t>(fps);
+      parts.world_camera = std::make_unique<sim::WorldCamera>(camera_config, parts.gimbal.get());
+    } else {
+      parts.gimbal = std::make_unique<sim::DroneCanGimbalEmulator>(gimbal_config);
+      parts.camera = std::make_unique<sim::TestPatternCamera>(format);
+    }
     auto bus = std::make_unique<hal::soft::SoftCanBus>("sim:" + can_name, *context.clock);
     STRATA_CHECK(bus->attach(*parts.gimbal));
-    auto camera = std::make_unique<hal::soft::SoftVideoSource>("sim:" + video_path, *context.clock, *parts.camera,
+    auto camera = std::make_unique<hal::soft::SoftVideoSource>("sim:" + video_path, *context.clock, parts.video(),
                                                                kSimCameraLatency);
     return make(std::move(parts), std::move(bus), std::move(camera));
   }

@@ -3,6 +3,8 @@
 #include <atomic>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mount_config.hpp"
+#include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/drivers/gnss/gnss_driver.hpp"
@@ -93,7 +95,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceCo
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
   STRATA_CHECK(r.only_keys(s, {"port", "baud", "period_ms", "quality", "rate_hz", "latitude_deg", "longitude_deg",
-                               "height_m"}));
+                               "height_m", "mount"}));
   STRATA_TRY(baud, r.integer_or(s, "baud", 115200, 1200, 4000000));
   STRATA_TRY(period_ms, r.integer_or(s, "period_ms", 20, 1, 200));
   STRATA_TRY(port_path, r.string_or(s, "port", ""));
@@ -129,6 +131,14 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceCo
     emulator_config.latitude_deg = latitude;
     emulator_config.longitude_deg = longitude;
     emulator_config.height_ellipsoid_m = height;
+    if (context.scenario) {
+      // The antenna on a mast above the body origin by default; latitude, longitude and height are
+      // then the world frame's origin.
+      sim::SensorMount mast;
+      mast.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.2);
+      STRATA_TRY(mount, read_mount(r, s, mast));
+      emulator_config.scene = sim::GnssScene{&context.scenario->trajectory(), mount};
+    }
     auto emulator = std::make_unique<sim::UbxGnssEmulator>(emulator_config);
     auto port = std::make_unique<hal::soft::SoftSerialPort>(port_path.empty() ? "sim:" + config.name : port_path,
                                                             *context.clock, *emulator, static_cast<std::uint32_t>(baud));

@@ -5,6 +5,8 @@
 #include <optional>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mount_config.hpp"
+#include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/drivers/rplidar/driver.hpp"
@@ -118,7 +120,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
                                                                      const DeviceContext& context) {
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
-  STRATA_CHECK(r.only_keys(s, {"port", "baud", "model", "mode", "period_ms"}));
+  STRATA_CHECK(r.only_keys(s, {"port", "baud", "model", "mode", "period_ms", "mount"}));
   STRATA_TRY(model_name, r.string_or(s, "model", "a2m8"));
   sim::RplidarModel model = sim::RplidarModel::a2m8;
   if (model_name == "a2m12") {
@@ -160,6 +162,16 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
     sim::RplidarEmulatorConfig emulator_config;
     emulator_config.model = model;
     emulator_config.seed = context.seed;
+    if (context.scenario) {
+      // On top of the vehicle by default, scanning level.
+      sim::SensorMount on_top;
+      on_top.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.12);
+      STRATA_TRY(mount, read_mount(r, s, on_top));
+      sim::RplidarScene scene;
+      scene.scene = {&context.scenario->world(), &context.scenario->trajectory()};
+      scene.mount = mount;
+      emulator_config.scene = scene;
+    }
     auto emulator = std::make_unique<sim::RplidarEmulator>(emulator_config);
     auto port = std::make_unique<hal::soft::SoftSerialPort>(port_path.empty() ? "sim:" + config.name : port_path,
                                                             *context.clock, *emulator,

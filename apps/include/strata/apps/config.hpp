@@ -48,6 +48,13 @@ struct RecordConfig {
   bool enabled() const { return !path.empty(); }
 };
 
+// `sim:` - the world and flight the emulators follow (sim backend only; apps/sim_scenario.hpp).
+struct ScenarioConfig {
+  std::string world;   // mine | field | room; empty: no scenario (each emulator's own fixed scene)
+  std::string flight;  // e.g. roadway, survey-100, hover; empty: the world's default flight
+  bool enabled() const { return !world.empty(); }
+};
+
 // `replay:` (backend: replay) - the log whose device channels answer the drivers.
 struct ReplayConfig {
   std::filesystem::path log;
@@ -70,6 +77,7 @@ struct DaemonConfig {
   SchedulerConfig scheduler;
   RecordConfig record;
   ReplayConfig replay;
+  ScenarioConfig sim;
   std::vector<DeviceConfig> devices;
 };
 
@@ -90,6 +98,7 @@ class ConfigReader {
                                             std::int64_t min, std::int64_t max) const;
   core::InitResult<bool> bool_or(const YAML::Node& map, const std::string& key, bool fallback) const;
   std::string key_path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  const std::filesystem::path& source() const { return source_; }
 
  private:
   std::filesystem::path source_;

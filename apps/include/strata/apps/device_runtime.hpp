@@ -39,6 +39,7 @@ class DeviceRuntime {
 
 class Recorder;
 class ReplaySession;
+class SimScenario;
 
 struct DeviceContext {
   Backend backend = Backend::sim;
@@ -47,6 +48,7 @@ struct DeviceContext {
   std::filesystem::path source;  // the config file, for error messages
   Recorder* recorder = nullptr;  // set when `record:` is on: devices add their streams and channels
   ReplaySession* replay = nullptr;  // backend: replay - the log the devices' interfaces answer from
+  const SimScenario* scenario = nullptr;  // sim backend with `sim:` - the world and flight to follow
 };
 
 using DeviceFactory = core::InitResult<std::unique_ptr<DeviceRuntime>> (*)(const DeviceConfig&, const DeviceContext&);

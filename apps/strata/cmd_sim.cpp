@@ -1,0 +1,125 @@
+// strata sim WORLD [--flight NAME] --out LOG [--seed N] [--duration S] [--print-config]: flies a
+// simulated flight through a seeded world with the sensors that world calls for, every device an
+// emulator behind the software HAL driven by the real drivers, and records everything (decoded
+// channels, device channels and /truth/pose) into one MCAP log. The same seed gives the same log.
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "commands.hpp"
+#include "strata/apps/config.hpp"
+#include "strata/apps/daemon.hpp"
+#include "strata/apps/progress_bar.hpp"
+#include "strata/apps/sim_scenario.hpp"
+
+namespace strata::cli {
+
+namespace {
+
+int usage(FILE* out) {
+  std::fputs("usage: strata sim WORLD [--flight NAME] --out LOG [--seed N] [--duration S] [--print-config]\n"
+             "Flies a simulated flight and records it (docs/simulation.md):\n"
+             "  mine    roadway (default), hover       IMU + RPLIDAR + D435i, GPS-denied\n"
+             "  field   survey-100 (default), survey-80, survey-120, survey-150, hover   IMU + GNSS + gimbal camera\n"
+             "  room    hover                          IMU + RPLIDAR + D435i\n"
+             "--duration cuts the flight short; --print-config prints the configuration it runs and exits.\n",
+             out);
+  return out == stdout ? 0 : 2;
+}
+
+// The sensors of each world, as a survey or roadway vehicle carries them.
+std::string devices_yaml(const std::string& world) {
+  if (world == "field") {
+    return "  - {name: imu0, kind: bmi055}\n"
+           "  - {name: gnss0, kind: gnss, rate_hz: 5}\n"
+           "  - {name: cam0, kind: gimbal, width: 1920, height: 1200, fps: 2, pitch_deg: -90}\n";
+  }
+  return "  - {name: imu0, kind: bmi055}\n"
+         "  - {name: lidar0, kind: rplidar, model: a2m8, mode: sensitivity}\n"
+         "  - {name: depth0, kind: d435i, width: 848, height: 480, fps: 30}\n";
+}
+
+}  // namespace
+
+int cmd_sim(int argc, char** argv) {
+  std::string world, flight, out, seed = "1";
+  double duration_s = 0.0;
+  bool print_config = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "-h" || arg == "--help") return usage(stdout);
+    if (arg == "--flight" && has_value) {
+      flight = argv[++i];
+    } else if (arg == "--out" && has_value) {
+      out = argv[++i];
+    } else if (arg == "--seed" && has_value) {
+      seed = argv[++i];
+      if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos) {
+        std::fprintf(stderr, "strata sim: --seed: expected a non-negative integer, got '%s'\n", seed.c_str());
+        return 2;
+      }
+    } else if (arg == "--duration" && has_value) {
+      char* end = nullptr;
+      duration_s = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(duration_s > 0.0 && duration_s <= 1e6)) {
+        std::fprintf(stderr, "strata sim: --duration: expected seconds > 0, got '%s'\n", argv[i]);
+        return 2;
+      }
+    } else if (arg == "--print-config") {
+      print_config = true;
+    } else if (arg.rfind("--", 0) != 0 && world.empty()) {
+      world = arg;
+    } else {
+      std::fprintf(stderr, "strata sim: unexpected argument '%s'\n", arg.c_str());
+      return usage(stderr);
+    }
+  }
+  if (world.empty() || (out.empty() && !print_config)) return usage(stderr);
+  if (apps::flights_of(world).empty()) {
+    std::fprintf(stderr, "strata sim: unknown world '%s' (mine, field or room)\n", world.c_str());
+    return 2;
+  }
+  const std::string log = out.empty() ? "sim.mcap" : out;
+  const std::string yaml = "backend: sim\noutput_dir: " + log + ".out\nrun: {duration_s: " + std::to_string(duration_s) +
+                           ", seed: " + seed + "}\nhealth: {period_ms: 1000, print: false}\nsim: {world: " + world +
+                           (flight.empty() ? "" : ", flight: " + flight) + "}\nrecord: {path: " + log +
+                           "}\ndevices:\n" + devices_yaml(world);
+  if (print_config) {
+    std::fputs(yaml.c_str(), stdout);
+    return 0;
+  }
+  auto config = apps::parse_config(yaml, "strata sim");
+  if (!config.ok()) {
+    std::fprintf(stderr, "strata sim: %s\n", config.error().message.c_str());
+    return 2;
+  }
+  config.value().record.path = log;  // as given: relative to the working directory
+  auto daemon = apps::Daemon::create(config.value());
+  if (!daemon.ok()) {
+    std::fprintf(stderr, "strata sim: %s\n", daemon.error().message.c_str());
+    return 1;
+  }
+  std::atomic<bool> stop{false};
+  apps::RunSummary summary;
+  {
+    apps::ProgressBar bar("sim " + world);
+    auto result = daemon.value()->run(stop, [&bar](double f) { bar.update(f); });
+    if (!result.ok()) {
+      std::fprintf(stderr, "strata sim: %s\n", result.error().message.c_str());
+      return 1;
+    }
+    summary = result.value();
+  }
+  for (const std::string& w : summary.warnings) std::fprintf(stderr, "strata: warning: %s\n", w.c_str());
+  const apps::RecordSummary& r = summary.record;
+  std::printf("simulated %.1f s of %s into %s: %llu messages, %llu bytes; %llu dropped, %llu write errors\n",
+              summary.ran_for.to_seconds(), world.c_str(), log.c_str(), static_cast<unsigned long long>(r.messages),
+              static_cast<unsigned long long>(r.bytes), static_cast<unsigned long long>(r.drops),
+              static_cast<unsigned long long>(r.write_errors));
+  return r.drops == 0 && r.write_errors == 0 && r.closed && summary.allocations_after_startup == 0 ? 0 : 1;
+}
+
+}  // namespace strata::cli

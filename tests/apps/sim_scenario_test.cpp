@@ -1,0 +1,111 @@
+// The sim backend with a scenario (`sim:`, strata sim): the emulators follow one flight through one
+// world, the log carries /truth/pose, a seed gives the same log twice, and what the sensors report
+// agrees with the world they fly through.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "record_test_support.hpp"
+#include "strata/apps/sim_scenario.hpp"
+#include "strata/core/cdr/ros2_codec.hpp"
+#include "strata/core/mcap/reader.hpp"
+
+namespace strata::apps {
+namespace {
+
+using testing::fresh_dir;
+
+std::string room_yaml(const std::filesystem::path& out, int seed) {
+  return "backend: sim\noutput_dir: " + out.string() + "\nrun: {duration_s: 2, seed: " + std::to_string(seed) +
+         "}\nhealth: {period_ms: 1000, print: false}\nsim: {world: room, flight: hover}\n"
+         "record: {path: log.mcap}\ndevices:\n"
+         "  - {name: imu0, kind: bmi055}\n"
+         "  - {name: lidar0, kind: rplidar, model: a2m8, mode: sensitivity}\n"
+         "  - {name: depth0, kind: d435i, width: 256, height: 144, fps: 15}\n";
+}
+
+TEST(SimScenario, TheSameSeedGivesTheSameLogAndAnotherSeedAnotherOne) {
+  const auto dir = fresh_dir("scenario_seed");
+  for (const char* run : {"a", "b"}) {
+    const RunSummary s = testing::run_daemon(testing::parse_or_fail(room_yaml(dir / run, 3)));
+    EXPECT_EQ(s.allocations_after_startup, 0u);
+    EXPECT_EQ(s.record.drops, 0u);
+  }
+  testing::run_daemon(testing::parse_or_fail(room_yaml(dir / "c", 4)));
+  const auto a = testing::read_bytes(dir / "a" / "log.mcap");
+  ASSERT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, testing::read_bytes(dir / "b" / "log.mcap"));
+  EXPECT_NE(a, testing::read_bytes(dir / "c" / "log.mcap"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimScenario, TruthFollowsTheFlightAndTheSensorsSeeTheRoom) {
+  const auto dir = fresh_dir("scenario_room");
+  testing::run_daemon(testing::parse_or_fail(room_yaml(dir, 5)));
+  auto scenario = SimScenario::create(ScenarioConfig{"room", "hover"}, 5);
+  ASSERT_TRUE(scenario.ok());
+  auto reader = core::mcap::McapReader::open_file((dir / "log.mcap").string());
+  ASSERT_TRUE(reader.ok());
+  reader.value().seek(core::Timestamp{0});
+  static std::array<std::byte, 1 << 20> storage;
+  core::ros2::DecodeScratch scratch(storage);
+  core::mcap::MessageView m;
+  int poses = 0, scans = 0;
+  std::size_t returns = 0, beams = 0;
+  double worst_pose_error_m = 0.0;
+  while (reader.value().next(m)) {
+    if (m.channel->topic == "/truth/pose") {
+      core::ros2::PoseStamped pose;
+      ASSERT_TRUE(core::ros2::decode(m.data, pose, scratch).ok());
+      const sim::TrajectoryPoint p = scenario.value()->trajectory().at(m.log_time.to_seconds());
+      worst_pose_error_m = std::max(worst_pose_error_m, (p.p_world_body_m - Eigen::Vector3d(pose.pose.position.x, pose.pose.position.y,
+                                                                                            pose.pose.position.z)).norm());
+      ++poses;
+    } else if (m.channel->topic == "/lidar0/scan") {
+      core::ros2::LaserScan scan;
+      scratch.reset();
+      ASSERT_TRUE(core::ros2::decode(m.data, scan, scratch).ok());
+      // Inside a closed 6 x 4 m room every beam meets a wall or furniture within the diagonal.
+      for (float r : scan.ranges) {
+        ++beams;
+        if (std::isfinite(r)) {
+          ++returns;
+          EXPECT_GT(r, 0.1f);
+          EXPECT_LT(r, 7.5f);
+        }
+      }
+      ++scans;
+    }
+  }
+  EXPECT_EQ(poses, 200);  // 100 Hz for 2 s
+  EXPECT_LT(worst_pose_error_m, 1e-12);
+  EXPECT_GE(scans, 10);
+  EXPECT_GT(static_cast<double>(returns), 0.95 * static_cast<double>(beams));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimScenario, ConfigurationErrorsNameTheWorldAndItsFlights) {
+  auto wrong_backend = parse_config("backend: linux\noutput_dir: o\nsim: {world: mine}\n", "s.yaml");
+  ASSERT_FALSE(wrong_backend.ok());
+  EXPECT_NE(wrong_backend.error().message.find("only with backend: sim"), std::string::npos);
+  auto unknown = parse_config("output_dir: o\nsim: {world: moon}\n", "s.yaml");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("'mine', 'field' or 'room'"), std::string::npos);
+  auto flight = SimScenario::create(ScenarioConfig{"mine", "survey-100"}, 1);
+  ASSERT_FALSE(flight.ok());
+  EXPECT_NE(flight.error().message.find("roadway, hover"), std::string::npos) << flight.error().message;
+  auto survey = SimScenario::create(ScenarioConfig{"field", ""}, 1);
+  ASSERT_TRUE(survey.ok()) << survey.error().message;
+  EXPECT_EQ(survey.value()->flight_name(), "survey-100");
+  // The survey is flown over the field ([0, 400] x [0, 300] m) at about 100 m above it.
+  const sim::TrajectoryPoint mid = survey.value()->trajectory().at(survey.value()->duration_s() / 2.0);
+  EXPECT_GT(mid.p_world_body_m.x(), -150.0);
+  EXPECT_LT(mid.p_world_body_m.x(), 550.0);
+  EXPECT_GT(mid.p_world_body_m.y(), 0.0);
+  EXPECT_LT(mid.p_world_body_m.y(), 300.0);
+  EXPECT_NEAR(mid.p_world_body_m.z(), 100.0, 15.0);
+}
+
+}  // namespace
+}  // namespace strata::apps
