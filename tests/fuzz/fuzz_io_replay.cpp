@@ -19,8 +19,8 @@ namespace ros2 = strata::core::ros2;
 class BytesFeed final : public io::IoFeed {
  public:
   BytesFeed(std::span<const std::uint8_t> in, io::ReplayChannel& channel) : in_(in), channel_(channel) {}
-  void fill_until(strata::core::Timestamp) override { fill_next(); }
-  bool fill_next() override {
+  void fill_until(strata::core::Timestamp t) override { fill_next(t); }
+  bool fill_next(strata::core::Timestamp) override {
     if (in_.size() < 2) return false;
     const std::size_t n = std::min<std::size_t>(in_.size() - 2, static_cast<std::size_t>(in_[0] | (in_[1] << 8)));
     const std::span<const std::uint8_t> payload = in_.subspan(2, n);
@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   struct Forward final : io::IoFeed {
     io::IoFeed* to = nullptr;
     void fill_until(strata::core::Timestamp t) override { to->fill_until(t); }
-    bool fill_next() override { return to->fill_next(); }
+    bool fill_next(strata::core::Timestamp limit) override { return to->fill_next(limit); }
   } forward;
   io::ReplayChannel channel("fuzz", clock, forward);
   if (!channel.init(4096, 4096).ok()) __builtin_trap();

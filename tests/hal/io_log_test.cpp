@@ -28,10 +28,11 @@ class ScriptFeed final : public IoFeed {
   }
   void route_to(ReplayChannel& channel) { channel_ = &channel; }
   void fill_until(Timestamp t) override {
-    while (next_ < events_.size() && events_[next_].time <= t) fill_next();
+    while (fill_next(t)) {
+    }
   }
-  bool fill_next() override {
-    if (next_ == events_.size()) return false;
+  bool fill_next(Timestamp limit) override {
+    if (next_ == events_.size() || events_[next_].time > limit) return false;
     const Stored& e = events_[next_++];
     channel_->deliver(IoEvent{e.time, e.call, e.tag, e.result, e.request, e.response});
     return true;
@@ -146,6 +147,13 @@ TEST(ReplayBus, AnswersTransfersInOrderWhateverTheTime) {
   EXPECT_EQ(two[1], 0x20);
   EXPECT_EQ(bus.read_register(0x00).error().code(), core::ErrorCode::io_error);  // the logged failure
   EXPECT_EQ(channel.counters().transactions, 3u);
+  // An answer logged much later than now is not read ahead for (a call the log never answered
+  // must not drain it): the device reports itself gone.
+  feed.add(ms(5000), IoCall::bus_transfer, 1, 0, {0x80}, {0xFA});
+  EXPECT_EQ(bus.read_register(0x00).error().code(), core::ErrorCode::device_gone);
+  EXPECT_EQ(channel.counters().log_exhausted, 1u);
+  clock.advance_to(ms(4500));
+  EXPECT_EQ(bus.read_register(0x00).value(), 0xFA);
 }
 
 // A device that answers each host byte with its complement, to tap a real soft port.

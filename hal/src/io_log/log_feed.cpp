@@ -77,8 +77,8 @@ void LogFeed::fill_until(core::Timestamp t) {
   while (load_pending() && pending_.log_time <= t) deliver_pending();
 }
 
-bool LogFeed::fill_next() {
-  if (!load_pending()) return false;
+bool LogFeed::fill_next(core::Timestamp limit) {
+  if (!load_pending() || pending_.log_time > limit) return false;
   deliver_pending();
   return true;
 }

@@ -6,6 +6,10 @@
 namespace strata::hal::io_log {
 
 namespace {
+// How far past now the log is read for a transaction's answer: the replay's schedule may run ahead
+// of the recording's, but a call the log never answered must not drain the whole log into queues.
+constexpr core::Duration kAnswerLookahead = core::Duration::seconds(1);
+
 bool same_bytes(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size()) == 0);
 }
@@ -28,11 +32,12 @@ const IoEvent* ReplayChannel::answer(IoCall call, std::uint32_t tag, std::span<c
   feed_.fill_until(clock_.now());
   // The answer may be logged a little later than the driver asks for it now (the replay's schedule
   // need not be the recording's): read ahead until this interface has one.
-  while (transactions_.empty() && feed_.fill_next()) {
+  const core::Timestamp limit = clock_.now() + kAnswerLookahead;
+  while (transactions_.empty() && feed_.fill_next(limit)) {
   }
   if (transactions_.empty()) {
     ++counters_.log_exhausted;
-    *failure = core::Status{core::ErrorCode::device_gone, "replay: the log has no more answers for this device"};
+    *failure = core::Status{core::ErrorCode::device_gone, "replay: the log has no answer for this call (ended, or diverged)"};
     return nullptr;
   }
   const IoEvent& logged = transactions_.front();

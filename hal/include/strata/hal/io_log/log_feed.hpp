@@ -32,7 +32,7 @@ class LogFeed final : public IoFeed {
   void start();
 
   void fill_until(core::Timestamp t) override;
-  bool fill_next() override;
+  bool fill_next(core::Timestamp limit) override;
 
   const core::mcap::McapReader& reader() const { return reader_; }
   const LogFeedCounters& counters() const { return counters_; }

@@ -28,8 +28,9 @@ class IoFeed {
   virtual ~IoFeed() = default;
   // Delivers every logged event with time <= t.
   virtual void fill_until(core::Timestamp t) = 0;
-  // Delivers the next logged event whatever its time; false at the end of the log.
-  virtual bool fill_next() = 0;
+  // Delivers the next logged event if its time is at most `limit`; false when it is later or the
+  // log has ended.
+  virtual bool fill_next(core::Timestamp limit) = 0;
 };
 
 struct ReplayCounters {
