@@ -3,6 +3,7 @@
 // is handed over when due, transactions in order and checked, the end of the log is device_gone.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "strata/core/alloc_guard.hpp"
@@ -209,6 +210,8 @@ TEST(IoCallNames, EveryCallHasAName) {
   EXPECT_FALSE(is_known(0));
   EXPECT_FALSE(is_known(200));
   EXPECT_EQ(decode_status(-200).code(), core::ErrorCode::corrupt_data);
+  EXPECT_EQ(decode_status(std::numeric_limits<std::int32_t>::min()).code(), core::ErrorCode::corrupt_data);
+  EXPECT_EQ(decode_status(encode_error(core::ErrorCode::timeout)).code(), core::ErrorCode::timeout);
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 // rate; the issue asks for >= 5. Tiles are all resident (prefetched), as in steady flight.
 // BM_DepthFrameMine is a frame rendered in the simulated coal-mine roadway (neighbouring pixels land in
 // neighbouring cells, as in a real image); BM_DepthFrameRandom has every pixel at a random depth, the
-// worst case for caches and for the run merging of consecutive pixels.
+// worst case for caches and for the run merging of consecutive pixels. BM_OrthoFrame drapes a 2 MP
+// nadir gimbal frame (1920 x 1080, OpenREALM's 1500 px focal length, 100 m up) onto a DSM at 15 cm,
+// against the camera's 2 frames/s.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -106,6 +108,50 @@ void BM_DepthFrameRandom(benchmark::State& state) {
   integrate_frames(state, depth, kWidth, kHeight, T_map_camera, 0.0, 0.0);
 }
 BENCHMARK(BM_DepthFrameRandom)->Unit(benchmark::kMillisecond);
+
+void BM_OrthoFrame(benchmark::State& state) {
+  constexpr double kOrthoRes = 0.15, kHeight_m = 100.0;
+  constexpr int kW = 1920, kH = 1080;
+  const auto dir = std::filesystem::temp_directory_path() / "strata_bench_mapper_ortho";
+  std::filesystem::remove_all(dir);
+  auto store = std::move(TileStore::open(dir, GridGeometry{kOrthoRes})).value();
+  TileMapConfig config;
+  config.grid = GridGeometry{kOrthoRes};
+  config.pool.byte_budget = std::size_t{64} << 20;
+  auto map = std::move(TileMap::create(config, *store)).value();
+  map->prefetch_around(0.0, 0.0, 90.0);
+  map->pool().service_io(1000);
+  map->pool().poll();
+  // Gently rolling ground under the footprint (128 x 72 m), observed once.
+  for (double y = -45.0; y <= 45.0; y += kOrthoRes) {
+    for (double x = -70.0; x <= 70.0; x += kOrthoRes) {
+      map->integrate_height(x, y, 0.5 * std::sin(0.05 * x) * std::cos(0.07 * y), 0.01, core::Timestamp{1});
+    }
+  }
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(kW * kH * 3));
+  core::Rng rng(3);
+  for (auto& c : rgb) c = static_cast<std::uint8_t>(rng.uniform(0.0, 255.0));
+  const ColorImageView image{kW, kH, kW * 3, rgb};
+  PinholeCamera camera;
+  camera.width_px = kW;
+  camera.height_px = kH;
+  camera.fx = camera.fy = 1500.0;
+  camera.cx = (kW - 1) / 2.0;
+  camera.cy = (kH - 1) / 2.0;
+  camera.k1 = -0.05;
+  Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // nadir: camera x = map x, camera y (down the image) = map -y, z = map -z
+  T_map_camera.linear() = R;
+  T_map_camera.translation() = Eigen::Vector3d(0.0, 0.0, kHeight_m);
+  std::int64_t t = 1;
+  for (auto _ : state) map->integrate_ortho(image, camera, T_map_camera, core::Timestamp{t += 500'000'000});
+  const double pixels = static_cast<double>(state.iterations()) * kW * kH;
+  state.counters["pixels_per_s"] = benchmark::Counter(pixels, benchmark::Counter::kIsRate);
+  state.counters["headroom"] = benchmark::Counter(pixels / (kW * kH * 2.0), benchmark::Counter::kIsRate);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_OrthoFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace strata::mapper

@@ -52,10 +52,11 @@ bool is_data(const IoEvent& e) {
 
 core::Status decode_status(std::int32_t result) {
   if (result >= 0) return core::Status::success();
-  const std::int32_t code = -result;
-  if (code > static_cast<std::int32_t>(core::ErrorCode::config_error)) {
+  // Compared before negating: a corrupt log may hold INT32_MIN, whose negation overflows.
+  if (result < -static_cast<std::int32_t>(core::ErrorCode::config_error)) {
     return core::Status{core::ErrorCode::corrupt_data, "replayed call: the log holds an unknown error code"};
   }
+  const std::int32_t code = -result;
   return core::Status{static_cast<core::ErrorCode>(code), "replayed from the device log"};
 }
 
