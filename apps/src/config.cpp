@@ -169,6 +169,44 @@ core::InitStatus read_scenario(const ConfigReader& r, const YAML::Node& node, Ba
   return core::Ok{};
 }
 
+core::InitStatus read_navigation(const ConfigReader& r, const YAML::Node& node, const std::vector<DeviceConfig>& devices,
+                                 NavigationConfig& out) {
+  if (!node) return core::Ok{};
+  if (!node.IsMap()) return r.error(node, "", "expected a mapping with 'imu' and 'gnss' (device names)");
+  STRATA_CHECK(r.only_keys(node, {"imu", "gnss", "origin", "pose_rate_hz", "align_speed_m_s"}));
+  const auto device_of_kind = [&](const std::string& key, const char* kind) -> core::InitResult<std::string> {
+    STRATA_TRY(name, r.string_or(node, key, ""));
+    if (name.empty()) return r.error(node, key, std::string("missing (the name of a ") + kind + " device)");
+    for (const DeviceConfig& d : devices) {
+      if (d.name != name) continue;
+      if (d.kind != kind) return r.error(node[key], key, "'" + name + "' is a " + d.kind + " device, not " + kind);
+      return name;
+    }
+    return r.error(node[key], key, "no device named '" + name + "'");
+  };
+  STRATA_TRY(imu, device_of_kind("imu", "bmi055"));
+  STRATA_TRY(gnss, device_of_kind("gnss", "gnss"));
+  out.imu = imu;
+  out.gnss = gnss;
+  if (const YAML::Node origin = node["origin"]) {
+    const ConfigReader o(r.source(), r.key_path("origin"));
+    if (!origin.IsMap()) return r.error(origin, "origin", "expected {latitude_deg, longitude_deg, height_m}");
+    STRATA_CHECK(o.only_keys(origin, {"latitude_deg", "longitude_deg", "height_m"}));
+    STRATA_TRY(lat, o.number_or(origin, "latitude_deg", 0.0, -80.0, 84.0));
+    STRATA_TRY(lon, o.number_or(origin, "longitude_deg", 0.0, -180.0, 180.0));
+    STRATA_TRY(h, o.number_or(origin, "height_m", 0.0, -500.0, 9000.0));
+    out.has_origin = true;
+    out.origin_latitude_deg = lat;
+    out.origin_longitude_deg = lon;
+    out.origin_height_m = h;
+  }
+  STRATA_TRY(rate, r.number_or(node, "pose_rate_hz", 50.0, 1.0, 400.0));
+  STRATA_TRY(align, r.number_or(node, "align_speed_m_s", 3.0, 0.5, 50.0));
+  out.pose_rate_hz = rate;
+  out.align_speed_m_s = align;
+  return core::Ok{};
+}
+
 core::InitStatus read_replay(const ConfigReader& r, const YAML::Node& node, Backend backend, ReplayConfig& out) {
   if (backend != Backend::replay) {
     if (node) return r.error(node, "", "only with backend: replay");
@@ -232,7 +270,8 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
   const ConfigReader r(source, "");
   if (!root || root.IsNull()) return InitError{ErrorCode::config_error, "config " + source.string() + ": file is empty"};
   try {
-    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record", "replay", "sim"}));
+    STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record", "replay", "sim",
+                              "navigation"}));
     DaemonConfig config;
     config.source = source;
     STRATA_TRY(backend, r.string_or(root, "backend", "sim"));
@@ -258,6 +297,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
     STRATA_CHECK(read_replay(ConfigReader(source, "replay"), root["replay"], config.backend, config.replay));
     STRATA_CHECK(read_scenario(ConfigReader(source, "sim"), root["sim"], config.backend, config.sim));
     STRATA_CHECK(read_devices(source, root["devices"], config.devices));
+    STRATA_CHECK(read_navigation(ConfigReader(source, "navigation"), root["navigation"], config.devices, config.navigation));
     return config;
   } catch (const YAML::Exception& e) {
     return InitError{ErrorCode::config_error, "config " + source.string() + ": " + e.msg + " (line " +

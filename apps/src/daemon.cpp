@@ -11,6 +11,7 @@
 
 #include "strata/apps/device_runtime.hpp"
 #include "strata/apps/health_task.hpp"
+#include "strata/apps/navigation/navigation_task.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/apps/replay_session.hpp"
 #include "strata/apps/sim_scenario.hpp"
@@ -39,6 +40,10 @@ constexpr Duration kHealthModelledCost = Duration::microseconds(40);
 constexpr int kRecorderPriority = 0;
 constexpr Duration kRecorderPeriod = Duration::milliseconds(20);
 constexpr Duration kRecorderModelledCost = Duration::microseconds(500);
+// The navigation runs after the devices' consumers have handed their samples over, above health.
+constexpr int kNavigationPriority = 5;
+constexpr Duration kNavigationPeriod = Duration::milliseconds(10);
+constexpr Duration kNavigationModelledCost = Duration::microseconds(400);
 // Simulation only: the truth poses go to the log beside the sensors, below them.
 constexpr int kTruthPriority = 1;
 constexpr Duration kTruthModelledCost = Duration::microseconds(5);
@@ -65,7 +70,9 @@ struct Daemon::Impl {
   std::unique_ptr<ReplaySession> replay;  // backend: replay only
   std::unique_ptr<SimScenario> scenario;  // sim backend with `sim:` only
   std::unique_ptr<TruthTask> truth;       // with `sim:` and `record:`
+  std::unique_ptr<NavigationTask> navigation;  // with `navigation:`
   int health_fd = -1;
+  std::int64_t sim_start_ns = 0;  // the clock when the tasks started
 
   ~Impl() {
     if (health_fd >= 0) ::close(health_fd);
@@ -111,8 +118,13 @@ core::InitStatus Daemon::Impl::init() {
     // Without a duration the run flies the whole flight.
     if (config.run.duration.ns == 0) config.run.duration = Duration::from_seconds(scenario->duration_s());
   }
-  const DeviceContext context{config.backend, &clock(),      config.run.seed, config.source,
-                              recorder.get(),  replay.get(), scenario.get()};
+  if (config.navigation.enabled()) {
+    STRATA_TRY(task, NavigationTask::create(config.navigation));
+    navigation = std::move(task);
+    if (recorder) STRATA_CHECK(navigation->attach_recorder(*recorder));
+  }
+  const DeviceContext context{config.backend, &clock(),      config.run.seed,   config.source,      recorder.get(),
+                              replay.get(),   scenario.get(), navigation.get(), config.navigation};
   for (const DeviceConfig& d : config.devices) {
     STRATA_TRY(device, make_device(d, context));
     STRATA_CHECK(device->register_tasks(*executive));
@@ -139,6 +151,9 @@ core::InitStatus Daemon::Impl::init() {
     return executive->add_task(spec);
   };
   STRATA_CHECK(add_task(health.get(), health_period, kHealthPriority, kHealthModelledCost));
+  if (navigation) {
+    STRATA_CHECK(add_task(navigation.get(), kNavigationPeriod, kNavigationPriority, kNavigationModelledCost));
+  }
   if (recorder && scenario) {
     STRATA_TRY(task, TruthTask::attach(*scenario, *recorder));
     truth = std::move(task);
@@ -200,6 +215,7 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
     STRATA_CHECK(d.threads->start());
     summary.warnings = d.threads->warnings();
   }
+  d.sim_start_ns = d.clock().now().ns;
   // Start-up is over: from here on the steady state must not touch the heap.
   core::AllocationGuard::freeze();
   d.notifier.ready();
@@ -248,6 +264,14 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
       summary.warnings.push_back("replay: " + std::to_string(r.divergences) +
                                  " driver calls differed from the log (the drivers or their configuration changed?)");
     }
+  }
+  if (d.navigation) {
+    const NavigationStatus n = d.navigation->status();
+    const double aligned_at_s = n.aligned ? (n.aligned_at.ns - d.sim_start_ns) * 1e-9 : 0.0;
+    summary.navigation = NavigationSummary{true,          n.aligned,     aligned_at_s,     n.imu_samples,    n.imu_rejected,
+                                           n.fixes,       n.fixes_unusable, n.fixes_fused, n.fixes_rejected, n.fixes_gated,
+                                           n.input_drops, n.poses};
+    if (!n.aligned) summary.warnings.push_back("navigation: never aligned (the vehicle did not fly steadily faster than align_speed_m_s)");
   }
   // The summary records the devices as they ran; then they are put in a safe state.
   const core::InitStatus written = write_run_summary(d.config, *d.executive, d.devices, summary);

@@ -72,6 +72,14 @@ core::InitStatus write_run_summary(const DaemonConfig& config, const rtos_sim::E
     }
     j << "}}";
   }
+  const NavigationSummary& n = summary.navigation;
+  if (n.enabled) {
+    j << ",\n  \"navigation\": {\"aligned\": " << (n.aligned ? "true" : "false") << ", \"aligned_at_s\": " << n.aligned_at_s
+      << ", \"imu_samples\": " << n.imu_samples << ", \"imu_rejected\": " << n.imu_rejected << ", \"fixes\": " << n.fixes
+      << ", \"fixes_unusable\": " << n.fixes_unusable << ", \"fixes_fused\": " << n.fixes_fused
+      << ", \"fixes_rejected\": " << n.fixes_rejected << ", \"fixes_gated\": " << n.fixes_gated
+      << ", \"input_drops\": " << n.input_drops << ", \"poses\": " << n.poses << "}";
+  }
   const ReplaySummary& p = summary.replay;
   if (p.enabled) {
     j << ",\n  \"replay\": {\"log\": " << json_quote(config.replay.log.string()) << ", \"data_events\": " << p.data_events

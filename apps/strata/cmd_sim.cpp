@@ -33,12 +33,19 @@ int usage(FILE* out) {
 std::string devices_yaml(const std::string& world) {
   if (world == "field") {
     return "  - {name: imu0, kind: bmi055}\n"
-           "  - {name: gnss0, kind: gnss, rate_hz: 5}\n"
+           "  - {name: gnss0, kind: gnss, rate_hz: 5, period_ms: 5}\n"
            "  - {name: cam0, kind: gimbal, width: 1920, height: 1200, fps: 2, pitch_deg: -90}\n";
   }
   return "  - {name: imu0, kind: bmi055}\n"
          "  - {name: lidar0, kind: rplidar, model: a2m8, mode: sensitivity}\n"
          "  - {name: depth0, kind: d435i, width: 848, height: 480, fps: 30}\n";
+}
+
+// Where there is sky, the estimator navigates on the IMU and GNSS (its pose goes into the log as
+// /navigation/pose), in the frame the receiver's emulator is anchored to.
+std::string navigation_yaml(const std::string& world) {
+  if (world != "field") return "";
+  return "navigation: {imu: imu0, gnss: gnss0, origin: {latitude_deg: 47.3977, longitude_deg: 8.5456, height_m: 488}}\n";
 }
 
 }  // namespace
@@ -85,8 +92,8 @@ int cmd_sim(int argc, char** argv) {
   const std::string log = out.empty() ? "sim.mcap" : out;
   const std::string yaml = "backend: sim\noutput_dir: " + log + ".out\nrun: {duration_s: " + std::to_string(duration_s) +
                            ", seed: " + seed + "}\nhealth: {period_ms: 1000, print: false}\nsim: {world: " + world +
-                           (flight.empty() ? "" : ", flight: " + flight) + "}\nrecord: {path: " + log +
-                           "}\ndevices:\n" + devices_yaml(world);
+                           (flight.empty() ? "" : ", flight: " + flight) + "}\nrecord: {path: " + log + "}\n" +
+                           navigation_yaml(world) + "devices:\n" + devices_yaml(world);
   if (print_config) {
     std::fputs(yaml.c_str(), stdout);
     return 0;

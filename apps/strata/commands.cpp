@@ -14,6 +14,7 @@ const std::vector<Command>& commands() {
       {"run", "run the daemon's job in this process with a progress bar (run CONFIG)", cmd_run},
       {"record", "run the daemon's job and record every device into an MCAP log (record CONFIG --out LOG)", cmd_record},
       {"sim", "fly a simulated flight through a seeded world and record it (sim WORLD --flight NAME --out LOG)", cmd_sim},
+      {"tum", "write a pose channel of a log as a TUM trajectory (tum LOG --topic /navigation/pose)", cmd_tum},
       {"replay", "run the recorded devices' drivers again from a log's device channels (replay LOG)", cmd_replay},
       {"info", "channels, rates, gaps and damage of an MCAP log (info LOG [--json])", cmd_info},
   };

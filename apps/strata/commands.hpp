@@ -24,6 +24,7 @@ int cmd_export(int argc, char** argv);
 int cmd_record(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 int cmd_sim(int argc, char** argv);
+int cmd_tum(int argc, char** argv);
 int cmd_info(int argc, char** argv);
 
 }  // namespace strata::cli

@@ -4,6 +4,7 @@
 
 #include "strata/apps/device_io.hpp"
 #include "strata/apps/mount_config.hpp"
+#include "strata/apps/navigation/navigation_task.hpp"
 #include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
@@ -46,6 +47,9 @@ class SampleConsumer final : public core::Task {
         const ImuField field = s.sensor == bmi::ImuSensor::accel ? ImuField::linear_acceleration : ImuField::angular_velocity;
         tap_.stream->record(tap_.channel, s.time, imu_message(tap_.frame_id, s.time, field, s.value.x, s.value.y, s.value.z));
       }
+      if (navigation_) {
+        navigation_->push_inertial({s.time, s.sensor == bmi::ImuSensor::gyro, {s.value.x, s.value.y, s.value.z}});
+      }
       auto& counter = s.sensor == bmi::ImuSensor::accel ? accel_ : gyro_;
       counter.store(counter.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     }
@@ -53,6 +57,7 @@ class SampleConsumer final : public core::Task {
   std::uint64_t accel() const { return accel_.load(std::memory_order_relaxed); }
   std::uint64_t gyro() const { return gyro_.load(std::memory_order_relaxed); }
   void set_record_tap(const ImuRecordTap& tap) { tap_ = tap; }  // start-up only
+  void set_navigation(NavigationTask* navigation) { navigation_ = navigation; }  // start-up only
   const RecordStream* record_stream() const { return tap_.stream; }
 
  private:
@@ -61,6 +66,7 @@ class SampleConsumer final : public core::Task {
   std::atomic<std::uint64_t> accel_{0};
   std::atomic<std::uint64_t> gyro_{0};
   ImuRecordTap tap_;
+  NavigationTask* navigation_ = nullptr;
 };
 
 struct Hardware {
@@ -112,6 +118,8 @@ class Bmi055Device final : public DeviceRuntime {
   }
 
   void shutdown() override { driver_->shutdown(); }
+  // Start-up: every sample also goes to the navigation.
+  void attach_navigation(NavigationTask& navigation) { consumer_->set_navigation(&navigation); }
 
   const bmi::Bmi055Driver& driver() const { return *driver_; }
   const SampleConsumer& consumer() const { return *consumer_; }
@@ -191,12 +199,19 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
   const auto accel_addr = static_cast<std::uint8_t>(accel_address);
   const auto gyro_addr = static_cast<std::uint8_t>(gyro_address);
 
+  // At the body origin, aligned with it, by default.
+  STRATA_TRY(mount, read_mount(r, s, sim::SensorMount{}));
   Hardware hw;
   DeviceIo io(config, context);
   const std::uint8_t read_flag = spi ? 0x80 : 0x00;
   const auto make = [&](Hardware parts) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
     STRATA_CHECK(tap_hardware(io, parts, read_flag));
-    return with_recording(std::make_unique<Bmi055Device>(config.name, std::move(parts), *context.clock, period), context);
+    auto device = std::make_unique<Bmi055Device>(config.name, std::move(parts), *context.clock, period);
+    if (context.navigation != nullptr && context.navigation_config.imu == config.name) {
+      context.navigation->set_imu_mount(mount.q_body_sensor);
+      device->attach_navigation(*context.navigation);
+    }
+    return with_recording(std::move(device), context);
   };
   if (io.replaying()) {
     // The lines the recording had: the log has their channels only if they were configured.
@@ -219,8 +234,6 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
     emulator_config.seed = context.seed;
     emulator_config.power_on = context.clock->now();
     if (context.scenario) {
-      // At the body origin, aligned with it, by default.
-      STRATA_TRY(mount, read_mount(r, s, sim::SensorMount{}));
       sim::Bmi055Motion& motion = emulator_config.motion;
       motion.trajectory = &context.scenario->trajectory();
       motion.q_body_sensor = mount.q_body_sensor;

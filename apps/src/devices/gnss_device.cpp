@@ -4,6 +4,7 @@
 
 #include "strata/apps/device_io.hpp"
 #include "strata/apps/mount_config.hpp"
+#include "strata/apps/navigation/navigation_task.hpp"
 #include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
@@ -60,16 +61,22 @@ class GnssDevice final : public DeviceRuntime {
     STRATA_TRY(channel, recorder.add_channel<core::ros2::NavSatFix>("/" + name_ + "/fix"));
     stream_ = stream;
     channel_ = channel;
-    consumer_->set_on_item(&GnssDevice::record_fix, this);
+    consumer_->set_on_item(&GnssDevice::hand_over_fix, this);
     return core::Ok{};
+  }
+  // Start-up: every fix also goes to the navigation.
+  void attach_navigation(NavigationTask& navigation) {
+    navigation_ = &navigation;
+    consumer_->set_on_item(&GnssDevice::hand_over_fix, this);
   }
 
   void shutdown() override {}  // the receiver needs no command to stop
 
  private:
-  static void record_fix(void* self, const gnss::GnssFix& fix) {
+  static void hand_over_fix(void* self, const gnss::GnssFix& fix) {
     auto& d = *static_cast<GnssDevice*>(self);
-    d.stream_->record(d.channel_, fix.time, fix_message(d.name_, fix));
+    if (d.stream_) d.stream_->record(d.channel_, fix.time, fix_message(d.name_, fix));
+    if (d.navigation_) d.navigation_->push_fix(fix);
   }
 
   std::string name_;
@@ -80,6 +87,7 @@ class GnssDevice final : public DeviceRuntime {
   core::Duration period_;
   RecordStream* stream_ = nullptr;
   std::uint16_t channel_ = 0;
+  NavigationTask* navigation_ = nullptr;
 };
 
 core::InitResult<std::unique_ptr<DeviceRuntime>> with_recording(std::unique_ptr<GnssDevice> device,
@@ -102,12 +110,20 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceCo
   const core::Duration period = core::Duration::milliseconds(period_ms);
   // NAV-PVT is 100 bytes a solution: a 20 ms recorder period holds a few reads at most.
   constexpr IoBudget kSerialIo{64, 1024};
+  // The antenna on a mast above the body origin by default.
+  sim::SensorMount mast;
+  mast.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.2);
+  STRATA_TRY(mount, read_mount(r, s, mast));
   DeviceIo io(config, context);
   const auto make = [&](std::unique_ptr<sim::UbxGnssEmulator> emulator,
                         std::unique_ptr<hal::SerialPort> port) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
     STRATA_TRY(tapped, io.tap(std::move(port), "serial", kSerialIo));
-    return with_recording(std::make_unique<GnssDevice>(config.name, std::move(emulator), std::move(tapped), period),
-                          context);
+    auto device = std::make_unique<GnssDevice>(config.name, std::move(emulator), std::move(tapped), period);
+    if (context.navigation != nullptr && context.navigation_config.gnss == config.name) {
+      context.navigation->set_antenna(mount.p_body_sensor_m, static_cast<std::uint32_t>(baud));
+      device->attach_navigation(*context.navigation);
+    }
+    return with_recording(std::move(device), context);
   };
   if (io.replaying()) {
     STRATA_TRY(port, io.replay_serial("serial"));
@@ -132,11 +148,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gnss_device(const DeviceCo
     emulator_config.longitude_deg = longitude;
     emulator_config.height_ellipsoid_m = height;
     if (context.scenario) {
-      // The antenna on a mast above the body origin by default; latitude, longitude and height are
-      // then the world frame's origin.
-      sim::SensorMount mast;
-      mast.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.2);
-      STRATA_TRY(mount, read_mount(r, s, mast));
+      // Latitude, longitude and height are then the world frame's origin.
       emulator_config.scene = sim::GnssScene{&context.scenario->trajectory(), mount};
     }
     auto emulator = std::make_unique<sim::UbxGnssEmulator>(emulator_config);

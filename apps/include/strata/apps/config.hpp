@@ -55,6 +55,19 @@ struct ScenarioConfig {
   bool enabled() const { return !world.empty(); }
 };
 
+// `navigation:` - the inertial navigation in the daemon: an IMU and a GNSS receiver fused by the
+// estimator (apps/navigation/navigation_task.hpp).
+struct NavigationConfig {
+  std::string imu;   // a bmi055 device; empty: no navigation
+  std::string gnss;  // a gnss device
+  // The local frame's origin (WGS84, ellipsoidal height); without one, the first good fix.
+  bool has_origin = false;
+  double origin_latitude_deg = 0.0, origin_longitude_deg = 0.0, origin_height_m = 0.0;
+  double pose_rate_hz = 50.0;  // the pose stream (/navigation/pose in the log)
+  double align_speed_m_s = 3.0;  // heading is taken from the GNSS course once faster than this
+  bool enabled() const { return !imu.empty(); }
+};
+
 // `replay:` (backend: replay) - the log whose device channels answer the drivers.
 struct ReplayConfig {
   std::filesystem::path log;
@@ -78,6 +91,7 @@ struct DaemonConfig {
   RecordConfig record;
   ReplayConfig replay;
   ScenarioConfig sim;
+  NavigationConfig navigation;
   std::vector<DeviceConfig> devices;
 };
 

@@ -27,6 +27,16 @@ struct RecordSummary {
   std::vector<std::pair<std::string, std::uint64_t>> stream_drops;  // the streams that dropped, and how many
 };
 
+// `navigation:` - how the inertial navigation ran.
+struct NavigationSummary {
+  bool enabled = false;
+  bool aligned = false;
+  double aligned_at_s = 0.0;  // run time of the alignment
+  std::uint64_t imu_samples = 0, imu_rejected = 0;
+  std::uint64_t fixes = 0, fixes_unusable = 0, fixes_fused = 0, fixes_rejected = 0, fixes_gated = 0;
+  std::uint64_t input_drops = 0, poses = 0;
+};
+
 // backend: replay - how the log answered the drivers, all devices together.
 struct ReplaySummary {
   bool enabled = false;
@@ -46,6 +56,7 @@ struct RunSummary {
   std::vector<std::string> warnings;  // e.g. SCHED_FIFO not permitted
   RecordSummary record;
   ReplaySummary replay;
+  NavigationSummary navigation;
 };
 
 // Called from the main thread after each slice of a simulated run: the fraction done in [0, 1], or

@@ -40,6 +40,7 @@ class DeviceRuntime {
 class Recorder;
 class ReplaySession;
 class SimScenario;
+class NavigationTask;
 
 struct DeviceContext {
   Backend backend = Backend::sim;
@@ -49,6 +50,8 @@ struct DeviceContext {
   Recorder* recorder = nullptr;  // set when `record:` is on: devices add their streams and channels
   ReplaySession* replay = nullptr;  // backend: replay - the log the devices' interfaces answer from
   const SimScenario* scenario = nullptr;  // sim backend with `sim:` - the world and flight to follow
+  NavigationTask* navigation = nullptr;   // with `navigation:` - where the named IMU and GNSS hand over
+  NavigationConfig navigation_config{};
 };
 
 using DeviceFactory = core::InitResult<std::unique_ptr<DeviceRuntime>> (*)(const DeviceConfig&, const DeviceContext&);
