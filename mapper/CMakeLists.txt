@@ -34,15 +34,22 @@ endif()
 find_package(SQLite3 QUIET)
 
 set(strata_mapper_export_sources
+  src/export/las_export.cpp
+  src/export/las_writer.cpp
   src/export/map_projection.cpp
   src/export/map_sampler.cpp
-  src/export/utm_grid.cpp)
+  src/export/mesh_export.cpp
+  src/export/obj_writer.cpp
+  src/export/terrain_triangulation.cpp
+  src/export/utm_grid.cpp
+  src/export/utm_wkt.cpp)
 set(strata_mapper_export_deps strata_mapper_geographiclib)
 if(TARGET GDAL::GDAL)
   list(APPEND strata_mapper_export_sources
     src/export/gdal_support.cpp
     src/export/geotiff_export.cpp
     src/export/png_encoder.cpp
+    src/export/texture_png.cpp
     src/export/web_tile_pyramid.cpp
     src/export/xyz_tiles_export.cpp)
   list(APPEND strata_mapper_export_deps GDAL::GDAL)
@@ -53,7 +60,7 @@ if(TARGET GDAL::GDAL)
     list(APPEND strata_mapper_export_sources src/export/without_mbtiles.cpp)
   endif()
 else()
-  list(APPEND strata_mapper_export_sources src/export/without_gdal.cpp src/export/without_mbtiles.cpp)
+  list(APPEND strata_mapper_export_sources src/export/without_gdal.cpp src/export/without_mbtiles.cpp src/export/texture_png_none.cpp)
 endif()
 message(STATUS "mapper GIS exports: GDAL ${GDAL_FOUND}, SQLite ${SQLite3_FOUND}")
 # For tests/mapper: the GIS export tests are added only where the exports can run.
