@@ -19,6 +19,7 @@ if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
 endif()
 include(GNUInstallDirs)
 include(cmake/StrataOptions.cmake)
+include(cmake/StrataGeographicLib.cmake)
 
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)

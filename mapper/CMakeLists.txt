@@ -3,26 +3,8 @@
 # transforms from the apps, which own the wiring from the estimator.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# GeographicLib (the geodetic anchor's UTM zone, the georeferenced exports), found as the estimator
-# finds it (estimator/src/geo/sources.cmake): the cross build uses the native headers and the arm64
-# runtime library. A target of its own, GLOBAL so that the export tests can compute their truth with it.
-if(CMAKE_CROSSCOMPILING)
-  find_library(STRATA_MAPPER_GEOGRAPHICLIB_RUNTIME NAMES libGeographicLib.so.23 REQUIRED
-               PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
-  set(strata_mapper_geographiclib_include ${CMAKE_BINARY_DIR}/mapper-cross-include)
-  file(MAKE_DIRECTORY ${strata_mapper_geographiclib_include})
-  if(NOT EXISTS ${strata_mapper_geographiclib_include}/GeographicLib)
-    file(CREATE_LINK /usr/include/GeographicLib ${strata_mapper_geographiclib_include}/GeographicLib SYMBOLIC)
-  endif()
-else()
-  list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
-  find_package(GeographicLib REQUIRED)
-  set(STRATA_MAPPER_GEOGRAPHICLIB_RUNTIME ${GeographicLib_LIBRARIES})
-  set(strata_mapper_geographiclib_include ${GeographicLib_INCLUDE_DIRS})
-endif()
-add_library(strata_mapper_geographiclib UNKNOWN IMPORTED GLOBAL)
-set_target_properties(strata_mapper_geographiclib PROPERTIES IMPORTED_LOCATION ${STRATA_MAPPER_GEOGRAPHICLIB_RUNTIME}
-                                                             INTERFACE_INCLUDE_DIRECTORIES ${strata_mapper_geographiclib_include})
+# GeographicLib (the geodetic anchor's UTM zone, the georeferenced exports): strata::geographiclib
+# (cmake/StrataGeographicLib.cmake), which the export tests also use for their truth.
 
 # GDAL (GeoTIFF/COG, PNG) and SQLite (MBTiles) are optional: the aarch64 cross build has neither for
 # arm64, and there the GIS exports report that the build lacks them. The cross build looks only for an
@@ -43,7 +25,7 @@ set(strata_mapper_export_sources
   src/export/terrain_triangulation.cpp
   src/export/utm_grid.cpp
   src/export/utm_wkt.cpp)
-set(strata_mapper_export_deps strata_mapper_geographiclib)
+set(strata_mapper_export_deps strata::geographiclib)
 if(TARGET GDAL::GDAL)
   list(APPEND strata_mapper_export_sources
     src/export/gdal_support.cpp

@@ -11,7 +11,7 @@ set(strata_export_test_definitions
   STRATA_NODE="${STRATA_NODE_EXECUTABLE}" STRATA_JS_DIR="${PROJECT_SOURCE_DIR}/tests/js"
   STRATA_PYTHON="${STRATA_SYSTEM_PYTHON}" STRATA_MAPPER_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 strata_add_test(mapper_las_export_test SOURCES las_export_test.cpp
-  DEPS strata::mapper strata_mapper_geographiclib DEFINITIONS ${strata_export_test_definitions})
+  DEPS strata::mapper strata::geographiclib DEFINITIONS ${strata_export_test_definitions})
 
 # The GIS exports read back by independent tools: gdalinfo and GDAL's COG validator (python3-gdal),
 # geotiff.js (tests/js, `npm ci --prefix tests/js`), SQLite and GDAL's PNG decoder. Build machine only;
@@ -19,11 +19,11 @@ strata_add_test(mapper_las_export_test SOURCES las_export_test.cpp
 get_property(strata_mapper_has_gdal GLOBAL PROPERTY STRATA_MAPPER_HAS_GDAL)
 if(strata_mapper_has_gdal)
   strata_add_test(mapper_geotiff_export_test SOURCES geotiff_export_test.cpp
-    DEPS strata::mapper strata_mapper_geographiclib DEFINITIONS ${strata_export_test_definitions})
+    DEPS strata::mapper strata::geographiclib DEFINITIONS ${strata_export_test_definitions})
 
   # The textured mesh, checked by export_check_obj.py (the OBJ parsed in Python, its PNG through GDAL).
   strata_add_test(mapper_mesh_export_test SOURCES mesh_export_test.cpp
-    DEPS strata::mapper strata_mapper_geographiclib DEFINITIONS ${strata_export_test_definitions})
+    DEPS strata::mapper strata::geographiclib DEFINITIONS ${strata_export_test_definitions})
 
   find_package(GDAL CONFIG QUIET)
   if(NOT GDAL_FOUND)
@@ -32,7 +32,7 @@ if(strata_mapper_has_gdal)
   find_package(SQLite3 QUIET)
   if(TARGET GDAL::GDAL AND TARGET SQLite::SQLite3)
     strata_add_test(mapper_web_tiles_export_test SOURCES web_tiles_export_test.cpp
-      DEPS strata::mapper strata_mapper_geographiclib GDAL::GDAL SQLite::SQLite3)
+      DEPS strata::mapper strata::geographiclib GDAL::GDAL SQLite::SQLite3)
   endif()
 endif()
 

@@ -1,6 +1,7 @@
 #pragma once
 // How the taps pack the fields of a call that do not fit IoEvent's tag and byte spans, and how
 // replay unpacks them; one place so the two cannot drift apart.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -59,8 +60,19 @@ inline bool read_frame_info(std::span<const std::uint8_t> in, VideoFrame& f) {
   return ok;
 }
 
-// CAN filters: id, mask, extended, 9 bytes each.
+// CAN filters: id, mask, extended, 9 bytes each, the first kMaxLoggedFilters of them.
 constexpr std::size_t kFilterBytes = 9;
 constexpr std::size_t kMaxLoggedFilters = 32;
+using PackedFilters = std::array<std::uint8_t, kFilterBytes * kMaxLoggedFilters>;
+inline std::span<const std::uint8_t> pack_filters(std::span<const CanFilter> filters, PackedFilters& out) {
+  core::mcap::LeWriter w(out);
+  const std::size_t n = std::min(filters.size(), kMaxLoggedFilters);
+  for (std::size_t i = 0; i < n; ++i) {
+    w.u32(filters[i].id);
+    w.u32(filters[i].mask);
+    w.u8(filters[i].extended ? 1 : 0);
+  }
+  return std::span<const std::uint8_t>(out.data(), w.size());
+}
 
 }  // namespace strata::hal::io_log::encoding

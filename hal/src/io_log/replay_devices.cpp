@@ -193,16 +193,10 @@ core::Result<bool> ReplayCanBus::receive(CanFrame& out, core::Duration) {
   return true;
 }
 core::Status ReplayCanBus::set_filters(std::span<const CanFilter> filters) {
-  std::array<std::uint8_t, encoding::kFilterBytes * encoding::kMaxLoggedFilters> packed{};
-  core::mcap::LeWriter w(packed);
-  const std::size_t n = std::min(filters.size(), encoding::kMaxLoggedFilters);
-  for (std::size_t i = 0; i < n; ++i) {
-    w.u32(filters[i].id);
-    w.u32(filters[i].mask);
-    w.u8(filters[i].extended ? 1 : 0);
-  }
+  encoding::PackedFilters packed{};
+  const std::span<const std::uint8_t> request = encoding::pack_filters(filters, packed);
   return status_call(ch_, IoCall::can_set_filters, static_cast<std::uint32_t>(filters.size()),
-                     std::span<const std::uint8_t>(packed.data(), w.size()));
+                     request);
 }
 
 // --- video ---
