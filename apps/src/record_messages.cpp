@@ -87,13 +87,14 @@ ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::
 }
 
 ros2::CameraInfo camera_info_message(std::string_view frame_id, core::Timestamp time, std::uint32_t width,
-                                     std::uint32_t height, double fx, double fy, double cx, double cy) {
+                                     std::uint32_t height, double fx, double fy, double cx, double cy,
+                                     std::span<const double> distortion) {
   ros2::CameraInfo m;
   m.header = ros2::Header{ros2::to_ros_time(time), frame_id};
   m.width = width;
   m.height = height;
   m.distortion_model = "plumb_bob";
-  m.d = kNoDistortion;
+  m.d = distortion.empty() ? std::span<const double>(kNoDistortion) : distortion;
   if (fx > 0) {
     m.k = {fx, 0, cx, 0, fy, cy, 0, 0, 1};
     m.r = {1, 0, 0, 0, 1, 0, 0, 0, 1};

@@ -85,6 +85,39 @@ TEST(SimScenario, TruthFollowsTheFlightAndTheSensorsSeeTheRoom) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SimScenario, TheGimbalCamerasIntrinsicsGoIntoItsCameraInfo) {
+  const auto dir = fresh_dir("scenario_intrinsics");
+  const std::string yaml = "backend: sim\noutput_dir: " + dir.string() +
+                           "\nrun: {duration_s: 1.2}\nhealth: {print: false}\nsim: {world: field, flight: hover}\n"
+                           "record: {path: log.mcap, device_io: false}\ndevices:\n"
+                           "  - {name: cam0, kind: gimbal, width: 64, height: 48,\n"
+                           "     intrinsics: {fx: 52, fy: 51, cx: 31.5, cy: 23.5, k1: -0.1, p2: 0.001}}\n";
+  testing::run_daemon(testing::parse_or_fail(yaml));
+  auto reader = core::mcap::McapReader::open_file((dir / "log.mcap").string());
+  ASSERT_TRUE(reader.ok());
+  reader.value().seek(core::Timestamp{0});
+  static std::array<std::byte, 4096> storage;
+  core::ros2::DecodeScratch scratch(storage);
+  core::mcap::MessageView m;
+  int infos = 0;
+  while (reader.value().next(m)) {
+    if (m.channel->topic != "/cam0/camera_info") continue;
+    core::ros2::CameraInfo info;
+    scratch.reset();
+    ASSERT_TRUE(core::ros2::decode(m.data, info, scratch).ok());
+    EXPECT_EQ(info.k[0], 52.0);
+    EXPECT_EQ(info.k[4], 51.0);
+    EXPECT_EQ(info.k[2], 31.5);
+    ASSERT_EQ(info.d.size(), 5u);
+    EXPECT_EQ(info.d[0], -0.1);
+    EXPECT_EQ(info.d[3], 0.001);
+    EXPECT_EQ(info.distortion_model, "plumb_bob");
+    ++infos;
+  }
+  EXPECT_GE(infos, 2);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SimScenario, ConfigurationErrorsNameTheWorldAndItsFlights) {
   auto wrong_backend = parse_config("backend: linux\noutput_dir: o\nsim: {world: mine}\n", "s.yaml");
   ASSERT_FALSE(wrong_backend.ok());

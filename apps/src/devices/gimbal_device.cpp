@@ -37,8 +37,15 @@ constexpr core::Duration kSimCameraLatency = core::Duration::milliseconds(40);
 constexpr std::size_t kRecordImageSlots = 4;
 constexpr std::size_t kRecordSmallSlots = 16;  // camera info and attitude, two per frame
 
-// Where the frame consumer records each frame, when recording is on: the image, its camera info
-// (uncalibrated: the camera's intrinsics are not known here) and the gimbal attitude it was paired with.
+// The camera's calibration (config `intrinsics:`), pixels and plumb_bob coefficients; fx = 0: unknown.
+struct CameraIntrinsics {
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  std::array<double, 5> distortion{};  // k1, k2, p1, p2, k3
+};
+
+// Where the frame consumer records each frame, when recording is on: the image, its camera info (the
+// configured intrinsics, or ROS's "uncalibrated" when there are none) and the gimbal attitude it was
+// paired with.
 struct FrameRecordTap {
   RecordStream* images = nullptr;
   RecordStream* small = nullptr;
@@ -46,6 +53,7 @@ struct FrameRecordTap {
   std::uint16_t info_channel = 0;
   std::uint16_t attitude_channel = 0;
   std::string_view frame_id;
+  CameraIntrinsics intrinsics;
 };
 
 // The ROS image encoding of the packed formats the camera path uses.
@@ -88,7 +96,9 @@ class FrameConsumer final : public core::Task {
     image.data = {reinterpret_cast<const std::uint8_t*>(pixels.data()), std::min(pixels.size(), v.bytes)};
     tap_.images->record(tap_.image_channel, t, image);
     tap_.small->record(tap_.info_channel, t,
-                       camera_info_message(tap_.frame_id, t, v.format.width, v.format.height, 0, 0, 0, 0));
+                       camera_info_message(tap_.frame_id, t, v.format.width, v.format.height, tap_.intrinsics.fx,
+                                           tap_.intrinsics.fy, tap_.intrinsics.cx, tap_.intrinsics.cy,
+                                           tap_.intrinsics.distortion));
     core::ros2::PoseStamped attitude;
     attitude.header = header;
     attitude.pose.orientation = {f.q_body_camera.x, f.q_body_camera.y, f.q_body_camera.z, f.q_body_camera.w};
@@ -151,6 +161,7 @@ class GimbalDevice final : public DeviceRuntime {
 
   // Start-up: /<name>/image, /<name>/camera_info and /<name>/attitude (geometry_msgs/msg/PoseStamped:
   // the camera's orientation in the body frame at the frame's capture time).
+  void set_intrinsics(const CameraIntrinsics& intrinsics) { intrinsics_ = intrinsics; }  // start-up, before the recorder
   core::InitStatus attach_recorder(Recorder& recorder) {
     const hal::VideoFormat& format = camera_->format();
     core::ros2::Image empty;
@@ -160,10 +171,11 @@ class GimbalDevice final : public DeviceRuntime {
     core::ros2::PoseStamped pose;
     pose.header.frame_id = name_;
     const std::size_t small_bytes =
-        std::max(core::ros2::encoded_size(camera_info_message(name_, {}, 0, 0, 0, 0, 0, 0)),
+        std::max(core::ros2::encoded_size(camera_info_message(name_, {}, 0, 0, 0, 0, 0, 0, intrinsics_.distortion)),
                  core::ros2::encoded_size(pose));
     FrameRecordTap tap;
     tap.frame_id = name_;
+    tap.intrinsics = intrinsics_;
     STRATA_TRY(images, recorder.add_stream(name_ + ".image", kRecordImageSlots, image_bytes));
     STRATA_TRY(small, recorder.add_stream(name_ + ".camera_info", kRecordSmallSlots, small_bytes));
     STRATA_TRY(image_channel, recorder.add_channel<core::ros2::Image>("/" + name_ + "/image"));
@@ -213,8 +225,33 @@ class GimbalDevice final : public DeviceRuntime {
   // Declared last: it refers to driver_ and frames_, which are initialised before it.
   std::unique_ptr<GimbalAndCamera> combined_ =
       std::make_unique<GimbalAndCamera>(name_ + ".gimbal", *driver_, *frames_);
+  CameraIntrinsics intrinsics_;
 };
 
+}  // namespace
+
+namespace {
+// `intrinsics: {fx, fy, cx, cy, k1, k2, p1, p2, k3}` in pixels (distortion optional, default 0).
+core::InitResult<CameraIntrinsics> read_intrinsics(const ConfigReader& r, const YAML::Node& device) {
+  CameraIntrinsics k;
+  const YAML::Node node = device["intrinsics"];
+  if (!node) return k;
+  const ConfigReader c(r.source(), r.key_path("intrinsics"));
+  if (!node.IsMap()) return r.error(node, "intrinsics", "expected {fx, fy, cx, cy, k1, k2, p1, p2, k3}");
+  STRATA_CHECK(c.only_keys(node, {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"}));
+  if (!node["fx"]) return c.error(node, "fx", "missing (the focal length in pixels)");
+  STRATA_TRY(fx, c.number_or(node, "fx", 0.0, 1.0, 1e5));
+  STRATA_TRY(fy, c.number_or(node, "fy", fx, 1.0, 1e5));
+  STRATA_TRY(cx, c.number_or(node, "cx", 0.0, -1e5, 1e5));
+  STRATA_TRY(cy, c.number_or(node, "cy", 0.0, -1e5, 1e5));
+  k = CameraIntrinsics{fx, fy, cx, cy, {}};
+  const char* names[5] = {"k1", "k2", "p1", "p2", "k3"};
+  for (int i = 0; i < 5; ++i) {
+    STRATA_TRY(v, c.number_or(node, names[i], 0.0, -10.0, 10.0));
+    k.distortion[static_cast<std::size_t>(i)] = v;
+  }
+  return k;
+}
 }  // namespace
 
 core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const DeviceConfig& config,
@@ -222,9 +259,8 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
   STRATA_CHECK(r.only_keys(s, {"can", "video", "width", "height", "fps", "gimbal_node", "local_node", "pitch_deg",
-                               "focal_px", "mount"}));
-  // Sim only: the emulated camera's focal length (OpenREALM's camera: 1500 px at 1920 wide).
-  STRATA_TRY(focal_px, r.number_or(s, "focal_px", 0.0, 0.0, 1e5));
+                               "intrinsics", "mount"}));
+  STRATA_TRY(intrinsics, read_intrinsics(r, s));
   STRATA_TRY(width, r.integer_or(s, "width", 1920, 16, 8192));
   STRATA_TRY(height, r.integer_or(s, "height", 1080, 16, 8192));
   STRATA_TRY(fps, r.integer_or(s, "fps", 2, 1, 120));
@@ -253,6 +289,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
     STRATA_TRY(tapped_video, io.tap(std::move(video), "video", video_io));
     auto device = std::make_unique<GimbalDevice>(config.name, std::move(parts), std::move(tapped_can),
                                                  std::move(tapped_video), std::move(pool), *context.clock, driver_config);
+    device->set_intrinsics(intrinsics);
     if (context.recorder) STRATA_CHECK(device->attach_recorder(*context.recorder));
     return std::unique_ptr<DeviceRuntime>(std::move(device));
   };
@@ -276,12 +313,25 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
       sim::WorldCameraConfig camera_config;
       camera_config.scene = {&context.scenario->world(), &context.scenario->trajectory()};
       camera_config.gimbal_mount = mount;
+      // Without a calibration the rendering camera is OpenREALM's (1500 px at 1920 wide), and the log
+      // says so.
+      if (intrinsics.fx == 0.0) {
+        intrinsics.fx = intrinsics.fy = 1500.0 * static_cast<double>(width) / 1920.0;
+        intrinsics.cx = (static_cast<double>(width) - 1.0) / 2.0;
+        intrinsics.cy = (static_cast<double>(height) - 1.0) / 2.0;
+      }
       sim::WorldCameraIntrinsics& k = camera_config.intrinsics;
       k.width_px = static_cast<int>(width);
       k.height_px = static_cast<int>(height);
-      k.fx = k.fy = focal_px > 0.0 ? focal_px : 1500.0 * static_cast<double>(width) / 1920.0;
-      k.cx = (static_cast<double>(width) - 1.0) / 2.0;
-      k.cy = (static_cast<double>(height) - 1.0) / 2.0;
+      k.fx = intrinsics.fx;
+      k.fy = intrinsics.fy;
+      k.cx = intrinsics.cx;
+      k.cy = intrinsics.cy;
+      k.k1 = intrinsics.distortion[0];
+      k.k2 = intrinsics.distortion[1];
+      k.p1 = intrinsics.distortion[2];
+      k.p2 = intrinsics.distortion[3];
+      k.k3 = intrinsics.distortion[4];
       camera_config.fps = static_cast<std::uint32_t>(fps);
       parts.world_camera = std::make_unique<sim::WorldCamera>(camera_config, parts.gimbal.get());
     } else {

@@ -28,9 +28,10 @@ core::ros2::NavSatFix fix_message(std::string_view frame_id, const drivers::gnss
 core::ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::Revolution& rev,
                                    std::span<float> ranges, std::span<float> intensities);
 
-// A pinhole camera without distortion (the rectified depth image) or, with fx = 0, an uncalibrated
-// one (K all zero, as ROS marks it).
+// A pinhole camera (plumb_bob: k1, k2, p1, p2, k3; none given: no distortion, as the rectified depth
+// image) or, with fx = 0, an uncalibrated one (K all zero, as ROS marks it).
 core::ros2::CameraInfo camera_info_message(std::string_view frame_id, core::Timestamp time, std::uint32_t width,
-                                           std::uint32_t height, double fx, double fy, double cx, double cy);
+                                           std::uint32_t height, double fx, double fy, double cx, double cy,
+                                           std::span<const double> distortion = {});
 
 }  // namespace strata::apps
