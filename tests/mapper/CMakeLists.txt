@@ -5,4 +5,6 @@ strata_add_test(mapper_tiles_test SOURCES tile_store_test.cpp tile_pool_test.cpp
 strata_add_benchmark(bench_mapper SOURCES bench_mapper.cpp DEPS strata::mapper strata::sim)
 include(export_tests.cmake)
 # Issue 7's memory and crash-safety checks at survey scale.
-strata_add_test(mapper_long_survey_test SOURCES long_survey_test.cpp crash_restart_test.cpp DEPS strata::mapper PORTABLE)
+strata_add_test(mapper_long_survey_test SOURCES long_survey_test.cpp DEPS strata::mapper PORTABLE)
+# fork() and SIGKILL of a mapping child: native only (under qemu-user the child never reports back).
+strata_add_test(mapper_crash_restart_test SOURCES crash_restart_test.cpp DEPS strata::mapper)
