@@ -72,7 +72,7 @@ struct Daemon::Impl {
   std::unique_ptr<TruthTask> truth;       // with `sim:` and `record:`
   std::unique_ptr<NavigationTask> navigation;  // with `navigation:`
   int health_fd = -1;
-  std::int64_t sim_start_ns = 0;  // the clock when the tasks started
+  std::int64_t run_start_ns = 0;  // the clock when the tasks started
 
   ~Impl() {
     if (health_fd >= 0) ::close(health_fd);
@@ -215,7 +215,7 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
     STRATA_CHECK(d.threads->start());
     summary.warnings = d.threads->warnings();
   }
-  d.sim_start_ns = d.clock().now().ns;
+  d.run_start_ns = d.clock().now().ns;
   // Start-up is over: from here on the steady state must not touch the heap.
   core::AllocationGuard::freeze();
   d.notifier.ready();
@@ -267,7 +267,7 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
   }
   if (d.navigation) {
     const NavigationStatus n = d.navigation->status();
-    const double aligned_at_s = n.aligned ? (n.aligned_at.ns - d.sim_start_ns) * 1e-9 : 0.0;
+    const double aligned_at_s = n.aligned ? (n.aligned_at.ns - d.run_start_ns) * 1e-9 : 0.0;
     summary.navigation = NavigationSummary{true,          n.aligned,     aligned_at_s,     n.imu_samples,    n.imu_rejected,
                                            n.fixes,       n.fixes_unusable, n.fixes_fused, n.fixes_rejected, n.fixes_gated,
                                            n.input_drops, n.poses};

@@ -16,7 +16,7 @@ using drivers::gnss::GnssDriver;
 using drivers::gnss::GnssFix;
 
 struct Rig {
-  explicit Rig(sim::GnssEmulatorConfig config, hal::soft::FaultPlan faults = {})
+  explicit Rig(const sim::GnssEmulatorConfig& config, hal::soft::FaultPlan faults = {})
       : emulator(config), port("soft:gnss", clock, emulator, 115200, 4096, faults), driver("gnss0", port) {}
 
   // Steps the driver every 10 ms for `span`, collecting fixes.

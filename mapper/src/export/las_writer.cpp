@@ -50,8 +50,9 @@ core::InitResult<std::unique_ptr<LasWriter>> LasWriter::create(const std::filesy
   }
   writer->point_offset_ = static_cast<std::uint32_t>(kHeaderSize + records.size());
   const std::vector<std::uint8_t> head = writer->header();
+  // No WKT record (a map without anchor): nothing after the header (fwrite must not see a null buffer).
   if (std::fwrite(head.data(), 1, head.size(), file) != head.size() ||
-      std::fwrite(records.data(), 1, records.size(), file) != records.size())
+      (!records.empty() && std::fwrite(records.data(), 1, records.size(), file) != records.size()))
     return io_error(path, "cannot write");
   return writer;
 }
