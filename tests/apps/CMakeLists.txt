@@ -17,8 +17,21 @@ if(NOT STRATA_TEST_ONLY_LABELS)
            --to ${CMAKE_CURRENT_BINARY_DIR}/export_work)
   set_tests_properties(strata_export_rejects_a_non_map_directory PROPERTIES
                        PASS_REGULAR_EXPRESSION "map.txt: cannot open \\(not a map directory\\?\\)")
+  # strata sim, then strata replay and strata tum on what it wrote.
+  add_test(NAME strata_sim_room COMMAND strata sim room --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/room.mcap --duration 1)
+  set_tests_properties(strata_sim_room PROPERTIES FIXTURES_SETUP sim_room_log
+                       PASS_REGULAR_EXPRESSION "simulated 1.0 s of room into .*; 0 dropped, 0 write errors")
+  add_test(NAME strata_replay_room COMMAND strata replay ${CMAKE_CURRENT_BINARY_DIR}/cli_work/room.mcap
+           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/room_replay)
+  add_test(NAME strata_tum_room_truth COMMAND strata tum ${CMAKE_CURRENT_BINARY_DIR}/cli_work/room.mcap
+           --topic /truth/pose --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/room_truth.tum)
+  set_tests_properties(strata_replay_room PROPERTIES FIXTURES_REQUIRED sim_room_log
+                       PASS_REGULAR_EXPRESSION "through 3 devices: [0-9]+ data events, [0-9]+ transactions, 0 divergences")
+  set_tests_properties(strata_tum_room_truth PROPERTIES FIXTURES_REQUIRED sim_room_log
+                       PASS_REGULAR_EXPRESSION "strata tum: 100 poses")
   set_tests_properties(stratad_rejects_bad_config strata_config_check_sim_default strata_config_check_jetson
-                       strata_export_rejects_a_non_map_directory PROPERTIES LABELS portable)
+                       strata_export_rejects_a_non_map_directory strata_sim_room strata_replay_room
+                       strata_tum_room_truth PROPERTIES LABELS portable)
 endif()
 include(bmi055_tests.cmake)
 include(record_tests.cmake)
