@@ -118,6 +118,55 @@ TEST(SimScenario, TheGimbalCamerasIntrinsicsGoIntoItsCameraInfo) {
   std::filesystem::remove_all(dir);
 }
 
+// The recorded depth image is millimetres whatever the device's unit (the D435i can be set to 100 µm).
+std::vector<std::vector<std::uint16_t>> recorded_depth_mm(const std::filesystem::path& log) {
+  std::vector<std::vector<std::uint16_t>> frames;
+  auto reader = core::mcap::McapReader::open_file(log.string());
+  EXPECT_TRUE(reader.ok());
+  if (!reader.ok()) return frames;
+  reader.value().seek(core::Timestamp{0});
+  core::ros2::DecodeScratch scratch({});
+  core::mcap::MessageView m;
+  while (reader.value().next(m)) {
+    if (m.channel->topic != "/depth0/image") continue;
+    core::ros2::Image image;
+    EXPECT_TRUE(core::ros2::decode(m.data, image, scratch).ok());
+    EXPECT_EQ(image.encoding, "16UC1");
+    std::vector<std::uint16_t> mm(image.data.size() / 2);
+    for (std::size_t i = 0; i < mm.size(); ++i) mm[i] = static_cast<std::uint16_t>(image.data[2 * i] | (image.data[2 * i + 1] << 8));
+    frames.push_back(std::move(mm));
+  }
+  return frames;
+}
+
+TEST(SimScenario, DepthIsRecordedInMillimetresWhateverTheDevicesUnit) {
+  const auto dir = fresh_dir("scenario_depth_units");
+  for (const char* units : {"1000", "100"}) {
+    const std::string yaml = "backend: sim\noutput_dir: " + (dir / units).string() +
+                             "\nrun: {duration_s: 0.5, seed: 4}\nhealth: {print: false}\nsim: {world: room, flight: hover}\n"
+                             "record: {path: log.mcap, device_io: false}\ndevices:\n"
+                             "  - {name: depth0, kind: d435i, width: 256, height: 144, fps: 15, depth_units_um: " +
+                             std::string(units) + "}\n";
+    testing::run_daemon(testing::parse_or_fail(yaml));
+  }
+  const auto mm = recorded_depth_mm(dir / "1000" / "log.mcap");
+  const auto fine = recorded_depth_mm(dir / "100" / "log.mcap");
+  ASSERT_GE(mm.size(), 5u);
+  ASSERT_EQ(fine.size(), mm.size());
+  std::size_t valid = 0;
+  for (std::size_t f = 0; f < mm.size(); ++f) {
+    ASSERT_EQ(fine[f].size(), mm[f].size());
+    for (std::size_t i = 0; i < mm[f].size(); ++i) {
+      // The same scene and noise, quantised to 0.1 mm instead of 1 mm, then given in millimetres.
+      if (mm[f][i] == 0 || fine[f][i] == 0) continue;
+      ASSERT_NEAR(fine[f][i], mm[f][i], 1) << "frame " << f << " pixel " << i;
+      ++valid;
+    }
+  }
+  EXPECT_GT(valid, 10'000u);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SimScenario, ConfigurationErrorsNameTheWorldAndItsFlights) {
   auto wrong_backend = parse_config("backend: linux\noutput_dir: o\nsim: {world: mine}\n", "s.yaml");
   ASSERT_FALSE(wrong_backend.ok());

@@ -2,8 +2,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
+#include <vector>
 
 #include "strata/apps/device_io.hpp"
 #include "strata/apps/mount_config.hpp"
@@ -67,7 +69,11 @@ class DepthConsumer final : public core::Task {
       (void)pool_.release(f.buffer);
     }
   }
-  void set_record_tap(const DepthRecordTap& tap) { tap_ = tap; }  // start-up only
+  // Start-up only: also sizes the millimetre image for devices whose depth unit is not 1 mm.
+  void set_record_tap(const DepthRecordTap& tap, std::size_t max_pixels) {
+    tap_ = tap;
+    millimetres_.assign(max_pixels, 0);
+  }
   const DepthRecordTap& record_tap() const { return tap_; }
 
  private:
@@ -81,16 +87,30 @@ class DepthConsumer final : public core::Task {
     image.step = std::uint32_t{f.width} * 2;
     image.data = {reinterpret_cast<const std::uint8_t*>(pixels.data()),
                   std::min(pixels.size(), std::size_t{image.step} * f.height)};
+    if (f.depth_units_m != 0.001) image.data = in_millimetres(image.data, f.depth_units_m);
     tap_.images->record(tap_.image_channel, f.capture, image);
     const d4::DepthIntrinsics& in = tap_.calibration->intrinsics;
     tap_.infos->record(tap_.info_channel, f.capture,
                        camera_info_message(tap_.frame_id, f.capture, f.width, f.height, in.fx, in.fy, in.ppx, in.ppy));
   }
 
+  // ROS's 16UC1 depth is millimetres (REP 118): a device set to another unit has its counts scaled
+  // (rounded, saturating; the device channel keeps the counts as they came).
+  std::span<const std::uint8_t> in_millimetres(std::span<const std::uint8_t> z16, double units_m) {
+    const std::size_t n = std::min(z16.size() / 2, millimetres_.size());
+    const double scale = units_m * 1000.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto counts = static_cast<double>(z16[2 * i] | (z16[2 * i + 1] << 8));
+      millimetres_[i] = static_cast<std::uint16_t>(std::min(65535.0, std::round(counts * scale)));
+    }
+    return {reinterpret_cast<const std::uint8_t*>(millimetres_.data()), n * 2};
+  }
+
   std::string name_;
   d4::DepthFrameAssembler::Queue& queue_;
   core::BufferPool& pool_;
   DepthRecordTap tap_;
+  std::vector<std::uint16_t> millimetres_;
 };
 
 struct ImuRecordTap {
@@ -193,7 +213,7 @@ class D435iDevice final : public DeviceRuntime {
     tap.infos = infos;
     tap.image_channel = image_channel;
     tap.info_channel = info_channel;
-    depth_consumer_->set_record_tap(tap);
+    depth_consumer_->set_record_tap(tap, pool_->bytes_each() / 2);
     return core::Ok{};
   }
 
@@ -218,7 +238,10 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
                                                                    const DeviceContext& context) {
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
-  STRATA_CHECK(r.only_keys(s, {"width", "height", "fps", "accel_rate_hz", "gyro_rate_hz", "serial", "mount"}));
+  STRATA_CHECK(r.only_keys(s, {"width", "height", "fps", "accel_rate_hz", "gyro_rate_hz", "serial", "mount",
+                               "depth_units_um"}));
+  // Sim only: the emulated device's depth unit (the real one reports its own).
+  STRATA_TRY(depth_units_um, r.integer_or(s, "depth_units_um", 1000, 100, 10000));
   STRATA_TRY(width, r.integer_or(s, "width", 848, 256, 1280));
   STRATA_TRY(height, r.integer_or(s, "height", 480, 144, 720));
   STRATA_TRY(fps, r.integer_or(s, "fps", 30, 6, 90));
@@ -255,6 +278,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
     emulator_config.fps = depth_config.fps;
     emulator_config.seed = context.seed;
     emulator_config.require_commit = true;
+    emulator_config.depth_units_um = static_cast<std::uint32_t>(depth_units_um);
     if (context.scenario) {
       // Looking forward from the nose by default; `mount` places the depth optical frame (x right,
       // y down, z forward), and the IMU sits beside it with the same axes (the module's IMU values
