@@ -86,6 +86,15 @@ ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::
   return m;
 }
 
+ros2::PoseStamped pose_message(std::string_view frame_id, core::Timestamp time, const Eigen::Vector3d& p_m,
+                               const Eigen::Quaterniond& q) {
+  ros2::PoseStamped m;
+  m.header = ros2::Header{ros2::to_ros_time(time), frame_id};
+  m.pose.position = {p_m.x(), p_m.y(), p_m.z()};
+  m.pose.orientation = {q.x(), q.y(), q.z(), q.w()};
+  return m;
+}
+
 ros2::CameraInfo camera_info_message(std::string_view frame_id, core::Timestamp time, std::uint32_t width,
                                      std::uint32_t height, double fx, double fy, double cx, double cy,
                                      std::span<const double> distortion) {

@@ -69,8 +69,7 @@ core::InitResult<std::unique_ptr<ReplaySession>> ReplaySession::open(const std::
   std::unique_ptr<ReplaySession> session(new ReplaySession(std::move(feed)));
   hal::io_log::LogFeed& f = *session->feed_;
   for (const core::mcap::ChannelInfo& c : f.reader().channels()) {
-    const core::mcap::SchemaInfo* schema = f.reader().schema(c.schema_id);
-    if (schema == nullptr || schema->name != hal::io_log::kDeviceIoType) continue;
+    if (!f.is_device_channel(c)) continue;
     const std::int64_t stated = metadata_number(c, device_channel_keys::kQueueBytes).value_or(kDefaultQueueBytes);
     const auto bytes = std::clamp<std::size_t>(static_cast<std::size_t>(std::max<std::int64_t>(stated, 0)),
                                                kMinQueueBytes, kMaxQueueBytes);

@@ -1,6 +1,3 @@
-#include <signal.h>
-
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -9,13 +6,10 @@
 #include "commands.hpp"
 #include "strata/apps/config.hpp"
 #include "strata/apps/daemon.hpp"
-#include "strata/apps/progress_bar.hpp"
 
 namespace strata::cli {
 
 namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
 int usage(FILE* out) {
   std::fputs("usage: strata record CONFIG --out LOG [--duration S]\n"
@@ -64,26 +58,9 @@ int cmd_record(int argc, char** argv) {
   c.record.path = out;  // as given: relative to the working directory, like every CLI path
   c.health.print = false;  // the progress bar owns the terminal
 
-  struct sigaction action {};
-  action.sa_handler = on_stop_signal;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-  auto daemon = apps::Daemon::create(c);
-  if (!daemon.ok()) {
-    std::fprintf(stderr, "strata: %s\n", daemon.error().message.c_str());
-    return 1;
-  }
-  apps::RunSummary summary;
-  {
-    apps::ProgressBar bar("record");
-    auto result = daemon.value()->run(g_stop, [&bar](double f) { bar.update(f); });
-    if (!result.ok()) {
-      std::fprintf(stderr, "strata: %s\n", result.error().message.c_str());
-      return 1;
-    }
-    summary = result.value();
-  }
-  for (const std::string& w : summary.warnings) std::fprintf(stderr, "strata: warning: %s\n", w.c_str());
+  const std::optional<apps::RunSummary> run = run_with_progress(c, "record");
+  if (!run) return 1;
+  const apps::RunSummary& summary = *run;
   const apps::RecordSummary& r = summary.record;
   std::printf("recorded %.1f s into %s: %llu messages in %llu chunks, %llu bytes; %llu dropped, %llu write errors\n",
               summary.ran_for.to_seconds(), r.path.c_str(), static_cast<unsigned long long>(r.messages),

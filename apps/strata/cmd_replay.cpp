@@ -3,9 +3,7 @@
 // channels (the replay backend, docs/recording.md). The devices and their settings come from the
 // log itself. --record writes what the drivers publish in replay into LOG2, to compare with the
 // original's decoded channels.
-#include <signal.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,14 +12,11 @@
 #include "commands.hpp"
 #include "strata/apps/config.hpp"
 #include "strata/apps/daemon.hpp"
-#include "strata/apps/progress_bar.hpp"
 #include "strata/apps/replay_session.hpp"
 
 namespace strata::cli {
 
 namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_replay_stop_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
 
 int usage(FILE* out) {
   std::fputs("usage: strata replay LOG [--speed X | --as-fast-as-possible] [--out DIR] [--record LOG2] [--duration S]\n"
@@ -93,26 +88,9 @@ int cmd_replay(int argc, char** argv) {
   }
   c.devices = std::move(devices).value();
 
-  struct sigaction action {};
-  action.sa_handler = on_replay_stop_signal;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-  auto daemon = apps::Daemon::create(c);
-  if (!daemon.ok()) {
-    std::fprintf(stderr, "strata replay: %s\n", daemon.error().message.c_str());
-    return 1;
-  }
-  apps::RunSummary summary;
-  {
-    apps::ProgressBar bar("replay");
-    auto result = daemon.value()->run(g_stop, [&bar](double f) { bar.update(f); });
-    if (!result.ok()) {
-      std::fprintf(stderr, "strata replay: %s\n", result.error().message.c_str());
-      return 1;
-    }
-    summary = result.value();
-  }
-  for (const std::string& w : summary.warnings) std::fprintf(stderr, "strata: warning: %s\n", w.c_str());
+  const std::optional<apps::RunSummary> run = run_with_progress(c, "replay");
+  if (!run) return 1;
+  const apps::RunSummary& summary = *run;
   const apps::ReplaySummary& r = summary.replay;
   std::printf("replayed %.1f s of %s through %zu devices: %llu data events, %llu transactions, %llu divergences, "
               "%llu calls past the log's end, %llu undecodable, %llu refused\n",

@@ -1,20 +1,11 @@
-#include <signal.h>
-
-#include <atomic>
 #include <cstdio>
 #include <cstring>
 
 #include "commands.hpp"
 #include "strata/apps/config.hpp"
 #include "strata/apps/daemon.hpp"
-#include "strata/apps/progress_bar.hpp"
 
 namespace strata::cli {
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_interrupt(int) { g_stop.store(true, std::memory_order_relaxed); }
-}  // namespace
 
 int cmd_run(int argc, char** argv) {
   if (argc != 1 || std::strcmp(argv[0], "--help") == 0) {
@@ -29,24 +20,9 @@ int cmd_run(int argc, char** argv) {
     return 2;
   }
   config.value().health.print = false;  // the progress bar owns the terminal
-  struct sigaction action {};
-  action.sa_handler = on_interrupt;
-  sigaction(SIGINT, &action, nullptr);
-  auto daemon = apps::Daemon::create(config.value());
-  if (!daemon.ok()) {
-    std::fprintf(stderr, "strata: %s\n", daemon.error().message.c_str());
-    return 1;
-  }
-  apps::RunSummary summary;
-  {
-    apps::ProgressBar bar("run");
-    auto result = daemon.value()->run(g_stop, [&bar](double f) { bar.update(f); });
-    if (!result.ok()) {
-      std::fprintf(stderr, "strata: %s\n", result.error().message.c_str());
-      return 1;
-    }
-    summary = result.value();
-  }
+  const std::optional<apps::RunSummary> run = run_with_progress(config.value(), "run");
+  if (!run) return 1;
+  const apps::RunSummary& summary = *run;
   std::printf("ran %.1f s, %llu health reports, %llu deadline misses, %llu allocations after start-up\n",
               summary.ran_for.to_seconds(), static_cast<unsigned long long>(summary.health_reports),
               static_cast<unsigned long long>(summary.deadline_misses),

@@ -2,7 +2,6 @@
 // simulated flight through a seeded world with the sensors that world calls for, every device an
 // emulator behind the software HAL driven by the real drivers, and records everything (decoded
 // channels, device channels and /truth/pose) into one MCAP log. The same seed gives the same log.
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,7 +10,6 @@
 #include "commands.hpp"
 #include "strata/apps/config.hpp"
 #include "strata/apps/daemon.hpp"
-#include "strata/apps/progress_bar.hpp"
 #include "strata/apps/sim_scenario.hpp"
 
 namespace strata::cli {
@@ -104,23 +102,9 @@ int cmd_sim(int argc, char** argv) {
     return 2;
   }
   config.value().record.path = log;  // as given: relative to the working directory
-  auto daemon = apps::Daemon::create(config.value());
-  if (!daemon.ok()) {
-    std::fprintf(stderr, "strata sim: %s\n", daemon.error().message.c_str());
-    return 1;
-  }
-  std::atomic<bool> stop{false};
-  apps::RunSummary summary;
-  {
-    apps::ProgressBar bar("sim " + world);
-    auto result = daemon.value()->run(stop, [&bar](double f) { bar.update(f); });
-    if (!result.ok()) {
-      std::fprintf(stderr, "strata sim: %s\n", result.error().message.c_str());
-      return 1;
-    }
-    summary = result.value();
-  }
-  for (const std::string& w : summary.warnings) std::fprintf(stderr, "strata: warning: %s\n", w.c_str());
+  const std::optional<apps::RunSummary> run = run_with_progress(config.value(), "sim");
+  if (!run) return 1;
+  const apps::RunSummary& summary = *run;
   const apps::RecordSummary& r = summary.record;
   std::printf("simulated %.1f s of %s into %s: %llu messages, %llu bytes; %llu dropped, %llu write errors\n",
               summary.ran_for.to_seconds(), world.c_str(), log.c_str(), static_cast<unsigned long long>(r.messages),

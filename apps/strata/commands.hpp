@@ -1,7 +1,11 @@
 #pragma once
 // The strata CLI's subcommands: each is one function in its own file, listed in commands.cpp.
+#include <optional>
 #include <string_view>
 #include <vector>
+
+#include "strata/apps/config.hpp"
+#include "strata/apps/daemon.hpp"
 
 namespace strata::cli {
 
@@ -12,6 +16,10 @@ struct Command {
 };
 
 const std::vector<Command>& commands();
+
+// Runs the daemon for `config` in this process under a progress bar, SIGINT and SIGTERM stopping it
+// cleanly; prints its warnings, and its error (then returns nothing) as "strata <command>: ...".
+std::optional<apps::RunSummary> run_with_progress(const apps::DaemonConfig& config, const char* command);
 
 int cmd_version(int argc, char** argv);
 int cmd_config(int argc, char** argv);

@@ -13,6 +13,8 @@ if(NOT STRATA_TEST_ONLY_LABELS)
            COMMAND strata config check ${PROJECT_SOURCE_DIR}/apps/configs/sim-default.yaml)
   add_test(NAME strata_config_check_jetson
            COMMAND strata config check ${PROJECT_SOURCE_DIR}/apps/configs/jetson.yaml)
+  add_test(NAME strata_config_check_sim_field_rtk
+           COMMAND strata config check ${PROJECT_SOURCE_DIR}/apps/configs/sim-field-rtk.yaml)
   add_test(NAME strata_export_rejects_a_non_map_directory COMMAND strata export ${CMAKE_CURRENT_SOURCE_DIR}
            --to ${CMAKE_CURRENT_BINARY_DIR}/export_work)
   set_tests_properties(strata_export_rejects_a_non_map_directory PROPERTIES
@@ -30,7 +32,7 @@ if(NOT STRATA_TEST_ONLY_LABELS)
   set_tests_properties(strata_tum_room_truth PROPERTIES FIXTURES_REQUIRED sim_room_log
                        PASS_REGULAR_EXPRESSION "strata tum: 100 poses")
   set_tests_properties(stratad_rejects_bad_config strata_config_check_sim_default strata_config_check_jetson
-                       strata_export_rejects_a_non_map_directory strata_sim_room strata_replay_room
+                       strata_config_check_sim_field_rtk strata_export_rejects_a_non_map_directory strata_sim_room strata_replay_room
                        strata_tum_room_truth PROPERTIES LABELS portable)
 endif()
 include(bmi055_tests.cmake)

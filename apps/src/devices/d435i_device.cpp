@@ -288,7 +288,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
       nose.p_body_sensor_m = Eigen::Vector3d(0.15, 0.0, 0.0);
       STRATA_TRY(mount, read_mount(r, s, nose));
       sim::D435iScene scene;
-      scene.scene = {&context.scenario->world(), &context.scenario->trajectory()};
+      scene.scene = context.scenario->scene();
       scene.depth_mount = mount;
       scene.imu_mount = mount;
       scene.imu_mount.p_body_sensor_m += mount.q_body_sensor * Eigen::Vector3d(-0.0107, 0.0, 0.0);  // the D435i's IMU offset

@@ -311,7 +311,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
       gimbal_config.trajectory = &context.scenario->trajectory();
       parts.gimbal = std::make_unique<sim::DroneCanGimbalEmulator>(gimbal_config);
       sim::WorldCameraConfig camera_config;
-      camera_config.scene = {&context.scenario->world(), &context.scenario->trajectory()};
+      camera_config.scene = context.scenario->scene();
       camera_config.gimbal_mount = mount;
       // Without a calibration the rendering camera is OpenREALM's (1500 px at 1920 wide), and the log
       // says so.

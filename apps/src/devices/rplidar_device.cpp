@@ -168,7 +168,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
       on_top.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.12);
       STRATA_TRY(mount, read_mount(r, s, on_top));
       sim::RplidarScene scene;
-      scene.scene = {&context.scenario->world(), &context.scenario->trajectory()};
+      scene.scene = context.scenario->scene();
       scene.mount = mount;
       emulator_config.scene = scene;
     }

@@ -4,6 +4,7 @@
 
 #include "strata/core/clock_domain.hpp"
 
+#include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/estimator/filters/dense_ekf.hpp"
 #include "strata/estimator/filters/measurement.hpp"
@@ -128,7 +129,7 @@ core::Timestamp NavigationTask::Impl::epoch_on_host(const drivers::gnss::GnssFix
 }
 
 core::InitStatus NavigationTask::attach_recorder(Recorder& recorder) {
-  const std::size_t slot_bytes = core::ros2::encoded_size(core::ros2::PoseStamped{{{}, "world"}, {}});
+  const std::size_t slot_bytes = core::ros2::encoded_size(pose_message("world", {}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
   STRATA_TRY(stream, recorder.add_stream("navigation.pose", kPoseSlots, slot_bytes));
   STRATA_TRY(channel, recorder.add_channel<core::ros2::PoseStamped>("/navigation/pose"));
   impl_->pose_stream = stream;
@@ -263,11 +264,7 @@ bool NavigationTask::Impl::align(core::Timestamp epoch, const drivers::gnss::Gns
 void NavigationTask::Impl::publish(const est::NominalState& x) {
   bump(poses);
   if (pose_stream == nullptr) return;
-  core::ros2::PoseStamped msg;
-  msg.header = {core::ros2::to_ros_time(x.t), "world"};
-  msg.pose.position = {x.p_world_body_m.x(), x.p_world_body_m.y(), x.p_world_body_m.z()};
-  msg.pose.orientation = {x.q_world_body.x(), x.q_world_body.y(), x.q_world_body.z(), x.q_world_body.w()};
-  pose_stream->record(pose_channel, x.t, msg);
+  pose_stream->record(pose_channel, x.t, pose_message("world", x.t, x.p_world_body_m, x.q_world_body));
 }
 
 NavigationStatus NavigationTask::status() const {

@@ -9,19 +9,22 @@ core::InitResult<std::unique_ptr<LogFeed>> LogFeed::open(const std::filesystem::
   return std::unique_ptr<LogFeed>(new LogFeed(std::move(reader)));
 }
 
+bool LogFeed::is_device_channel(const core::mcap::ChannelInfo& channel) const {
+  const core::mcap::SchemaInfo* s = reader_.schema(channel.schema_id);
+  return s != nullptr && s->name == kDeviceIoType;
+}
+
 std::vector<std::string> LogFeed::device_topics() const {
   std::vector<std::string> topics;
   for (const core::mcap::ChannelInfo& c : reader_.channels()) {
-    const core::mcap::SchemaInfo* s = reader_.schema(c.schema_id);
-    if (s != nullptr && s->name == kDeviceIoType) topics.push_back(c.topic);
+    if (is_device_channel(c)) topics.push_back(c.topic);
   }
   return topics;
 }
 
 core::InitStatus LogFeed::attach(std::string_view topic, ReplayChannel& channel) {
   for (const core::mcap::ChannelInfo& c : reader_.channels()) {
-    const core::mcap::SchemaInfo* s = reader_.schema(c.schema_id);
-    if (c.topic != topic || s == nullptr || s->name != kDeviceIoType) continue;
+    if (c.topic != topic || !is_device_channel(c)) continue;
     routes_.emplace_back(c.id, &channel);
     channel_ids_.push_back(c.id);
     return core::Ok{};

@@ -5,6 +5,9 @@
 #include <span>
 #include <string_view>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include "strata/core/cdr/ros2_messages.hpp"
 #include "strata/drivers/gnss/gnss_driver.hpp"
 #include "strata/drivers/rplidar/scan.hpp"
@@ -27,6 +30,10 @@ core::ros2::NavSatFix fix_message(std::string_view frame_id, const drivers::gnss
 // quality byte.
 core::ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::Revolution& rev,
                                    std::span<float> ranges, std::span<float> intensities);
+
+// A pose (T_frame_body: position and orientation of the body in frame_id) at time.
+core::ros2::PoseStamped pose_message(std::string_view frame_id, core::Timestamp time, const Eigen::Vector3d& p_m,
+                                     const Eigen::Quaterniond& q);
 
 // A pinhole camera (plumb_bob: k1, k2, p1, p2, k3; none given: no distortion, as the rectified depth
 // image) or, with fx = 0, an uncalibrated one (K all zero, as ROS marks it).

@@ -9,6 +9,7 @@
 
 #include "strata/apps/config.hpp"
 #include "strata/core/status.hpp"
+#include "strata/sim/sensor_mount.hpp"
 #include "strata/sim/trajectory.hpp"
 #include "strata/sim/world/world.hpp"
 
@@ -23,6 +24,8 @@ class SimScenario {
 
   const sim::world::World& world() const { return *world_; }
   const sim::Trajectory& trajectory() const { return *trajectory_; }
+  // What a scene-mode emulator samples (both outlive it: the scenario lives as long as the daemon).
+  sim::SceneRef scene() const { return {world_.get(), trajectory_.get()}; }
   double duration_s() const { return trajectory_->duration_s(); }
   const std::string& world_name() const { return world_name_; }
   const std::string& flight_name() const { return flight_name_; }

@@ -35,6 +35,8 @@ class LogFeed final : public IoFeed {
   bool fill_next(core::Timestamp limit) override;
 
   const core::mcap::McapReader& reader() const { return reader_; }
+  // A channel of the log's that carries DeviceIo (a device channel).
+  bool is_device_channel(const core::mcap::ChannelInfo& channel) const;
   const LogFeedCounters& counters() const { return counters_; }
   // The topics of the log's device channels (their type is kDeviceIoType).
   std::vector<std::string> device_topics() const;
