@@ -24,6 +24,9 @@ strata_add_module(apps
     src/daemon.cpp
     src/device_io.cpp
     src/device_registry.cpp
+    src/map_exports.cpp
+    src/mapping/mapping_task.cpp
+    src/mapping/pose_history.cpp
     src/mount_config.cpp
     src/devices/bmi055_device.cpp
     src/devices/d435i_device.cpp
@@ -44,7 +47,7 @@ strata_add_module(apps
     src/sim/sim_scenario.cpp
     src/sim/truth_task.cpp
     src/sd_notify.cpp
-  DEPS strata::rtos_sim strata::sim strata::estimator strata::drivers strata::hal strata::core yaml-cpp)
+  DEPS strata::rtos_sim strata::mapper strata::sim strata::estimator strata::drivers strata::hal strata::core yaml-cpp)
 target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 
 add_executable(stratad stratad/main.cpp)

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "strata/apps/map_exports.hpp"
+
 namespace strata::apps {
 
 namespace {
@@ -207,6 +209,75 @@ core::InitStatus read_navigation(const ConfigReader& r, const YAML::Node& node, 
   return core::Ok{};
 }
 
+core::InitStatus read_mapping(const ConfigReader& r, const YAML::Node& node, const DaemonConfig& config, MappingConfig& out) {
+  if (!node) return core::Ok{};
+  if (!node.IsMap()) return r.error(node, "", "expected a mapping with at least 'dir' (e.g. mapping: {dir: map, depth: depth0})");
+  STRATA_CHECK(r.only_keys(node, {"dir", "resolution_m", "budget_mib", "pose", "lidar", "depth", "camera", "ground_height_m",
+                                  "prefetch_radius_m", "flush_period_s", "export"}));
+  STRATA_TRY(dir, r.string_or(node, "dir", ""));
+  if (dir.empty()) return r.error(node, "dir", "missing (the map directory, relative to output_dir or absolute)");
+  const std::filesystem::path d(dir);
+  out.dir = d.is_absolute() ? d : config.output_dir / d;
+  STRATA_TRY(resolution, r.number_or(node, "resolution_m", 0.1, 0.01, 10.0));
+  STRATA_TRY(budget, r.integer_or(node, "budget_mib", 64, 16, 16384));
+  out.resolution_m = resolution;
+  out.budget_mib = static_cast<std::size_t>(budget);
+  STRATA_TRY(pose, r.string_or(node, "pose", "navigation"));
+  if (pose == "navigation") {
+    if (!config.navigation.enabled()) return r.error(node, "pose", "'navigation' needs a navigation: section (or pose: truth in simulation)");
+    out.pose = MapPoseSource::navigation;
+  } else if (pose == "truth") {
+    if (!config.sim.enabled()) return r.error(node["pose"], "pose", "'truth' needs backend: sim with a sim: flight");
+    out.pose = MapPoseSource::truth;
+  } else {
+    return r.error(node["pose"], "pose", "must be 'navigation' or 'truth', got '" + pose + "'");
+  }
+  const auto device_of_kind = [&](const std::string& key, const char* kind, std::string& name_out) -> core::InitStatus {
+    STRATA_TRY(name, r.string_or(node, key, ""));
+    if (name.empty()) return core::Ok{};
+    for (const DeviceConfig& dev : config.devices) {
+      if (dev.name != name) continue;
+      if (dev.kind != kind) return r.error(node[key], key, "'" + name + "' is a " + dev.kind + " device, not " + kind);
+      name_out = name;
+      return core::Ok{};
+    }
+    return r.error(node[key], key, "no device named '" + name + "'");
+  };
+  STRATA_CHECK(device_of_kind("lidar", "rplidar", out.lidar));
+  STRATA_CHECK(device_of_kind("depth", "d435i", out.depth));
+  STRATA_CHECK(device_of_kind("camera", "gimbal", out.camera));
+  if (out.lidar.empty() && out.depth.empty() && out.camera.empty()) {
+    return r.error(node, "", "names no device to map from (lidar, depth or camera)");
+  }
+  if (node["ground_height_m"]) {
+    STRATA_TRY(ground, r.number_or(node, "ground_height_m", 0.0, -1000.0, 9000.0));
+    out.ground_height_m = ground;
+  }
+  STRATA_TRY(prefetch, r.number_or(node, "prefetch_radius_m", 0.0, 0.0, 5000.0));
+  STRATA_TRY(flush, r.number_or(node, "flush_period_s", 5.0, 0.1, 3600.0));
+  out.prefetch_radius_m = prefetch;
+  out.flush_period_s = flush;
+  if (const YAML::Node e = node["export"]) {
+    const ConfigReader x(r.source(), r.key_path("export"));
+    if (!e.IsMap()) return r.error(e, "export", "expected {to: DIR, layers: [dsm-tif, ortho-tif, ...]}");
+    STRATA_CHECK(x.only_keys(e, {"to", "layers"}));
+    STRATA_TRY(to, x.string_or(e, "to", ""));
+    if (to.empty()) return x.error(e, "to", "missing (the export directory, relative to output_dir or absolute)");
+    const std::filesystem::path t(to);
+    out.exports.to = t.is_absolute() ? t : config.output_dir / t;
+    if (const YAML::Node layers = e["layers"]) {
+      if (!layers.IsSequence()) return x.error(layers, "layers", "expected a list of layers");
+      for (const auto& l : layers) out.exports.layers.push_back(l.as<std::string>());
+      MapLayers known;
+      std::string unknown;
+      if (!add_map_layers(out.exports.layers, known, unknown)) {
+        return x.error(layers, "layers", "unknown layer '" + unknown + "' (known: " + map_layer_names() + ")");
+      }
+    }
+  }
+  return core::Ok{};
+}
+
 core::InitStatus read_replay(const ConfigReader& r, const YAML::Node& node, Backend backend, ReplayConfig& out) {
   if (backend != Backend::replay) {
     if (node) return r.error(node, "", "only with backend: replay");
@@ -271,7 +342,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
   if (!root || root.IsNull()) return InitError{ErrorCode::config_error, "config " + source.string() + ": file is empty"};
   try {
     STRATA_CHECK(r.only_keys(root, {"backend", "output_dir", "run", "health", "scheduler", "devices", "record", "replay", "sim",
-                              "navigation"}));
+                              "navigation", "mapping"}));
     DaemonConfig config;
     config.source = source;
     STRATA_TRY(backend, r.string_or(root, "backend", "sim"));
@@ -298,6 +369,7 @@ core::InitResult<DaemonConfig> parse_config(const std::string& yaml_text, const 
     STRATA_CHECK(read_scenario(ConfigReader(source, "sim"), root["sim"], config.backend, config.sim));
     STRATA_CHECK(read_devices(source, root["devices"], config.devices));
     STRATA_CHECK(read_navigation(ConfigReader(source, "navigation"), root["navigation"], config.devices, config.navigation));
+    STRATA_CHECK(read_mapping(ConfigReader(source, "mapping"), root["mapping"], config, config.mapping));
     return config;
   } catch (const YAML::Exception& e) {
     return InitError{ErrorCode::config_error, "config " + source.string() + ": " + e.msg + " (line " +

@@ -11,6 +11,8 @@
 
 #include "strata/apps/device_runtime.hpp"
 #include "strata/apps/health_task.hpp"
+#include "strata/apps/map_exports.hpp"
+#include "strata/apps/mapping/mapping_task.hpp"
 #include "strata/apps/navigation/navigation_task.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/apps/replay_session.hpp"
@@ -44,6 +46,14 @@ constexpr Duration kRecorderModelledCost = Duration::microseconds(500);
 constexpr int kNavigationPriority = 5;
 constexpr Duration kNavigationPeriod = Duration::milliseconds(10);
 constexpr Duration kNavigationModelledCost = Duration::microseconds(400);
+// The mapper runs after the navigation has published the poses it needs; its tile I/O below every
+// task, with the recorder (on threads it blocks on the disk, holding up nothing).
+constexpr int kMappingPriority = 3;
+constexpr Duration kMappingPeriod = Duration::milliseconds(20);
+constexpr Duration kMappingModelledCost = Duration::milliseconds(2);
+constexpr int kTileIoPriority = 0;
+constexpr Duration kTileIoPeriod = Duration::milliseconds(20);
+constexpr Duration kTileIoModelledCost = Duration::microseconds(300);
 // Simulation only: the truth poses go to the log beside the sensors, below them.
 constexpr int kTruthPriority = 1;
 constexpr Duration kTruthModelledCost = Duration::microseconds(5);
@@ -69,8 +79,9 @@ struct Daemon::Impl {
   std::unique_ptr<Recorder> recorder;  // with `record:` only
   std::unique_ptr<ReplaySession> replay;  // backend: replay only
   std::unique_ptr<SimScenario> scenario;  // sim backend with `sim:` only
-  std::unique_ptr<TruthTask> truth;       // with `sim:` and `record:`
+  std::unique_ptr<TruthTask> truth;       // with `sim:`, and `record:` or `mapping: {pose: truth}`
   std::unique_ptr<NavigationTask> navigation;  // with `navigation:`
+  std::unique_ptr<MappingTask> mapping;        // with `mapping:`
   int health_fd = -1;
   std::int64_t run_start_ns = 0;  // the clock when the tasks started
 
@@ -83,6 +94,7 @@ struct Daemon::Impl {
   core::InitStatus init();
   void run_sim(const std::atomic<bool>& stop, const ProgressFn& progress);
   void run_linux(const std::atomic<bool>& stop);
+  MappingSummary finish_mapping(std::vector<std::string>& warnings);
 };
 
 core::InitStatus Daemon::Impl::init() {
@@ -123,8 +135,28 @@ core::InitStatus Daemon::Impl::init() {
     navigation = std::move(task);
     if (recorder) STRATA_CHECK(navigation->attach_recorder(*recorder));
   }
-  const DeviceContext context{config.backend, &clock(),      config.run.seed,   config.source,      recorder.get(),
-                              replay.get(),   scenario.get(), navigation.get(), config.navigation};
+  if (scenario && (recorder || (config.mapping.enabled() && config.mapping.pose == MapPoseSource::truth))) {
+    truth = std::make_unique<TruthTask>(*scenario);
+    if (recorder) STRATA_CHECK(truth->attach_recorder(*recorder));
+  }
+  if (config.mapping.enabled()) {
+    // The map frame is the navigation's world: local ENU at its origin, anchored there.
+    std::optional<mapper::GeodeticAnchor> anchor;
+    if (config.navigation.has_origin) {
+      anchor = mapper::GeodeticAnchor{config.navigation.origin_latitude_deg, config.navigation.origin_longitude_deg,
+                                      config.navigation.origin_height_m};
+    }
+    STRATA_TRY(task, MappingTask::create(config.mapping, anchor));
+    mapping = std::move(task);
+    if (config.mapping.pose == MapPoseSource::truth) {
+      truth->set_pose_output(mapping->pose_input());
+    } else {
+      navigation->set_pose_output(mapping->pose_input());
+    }
+  }
+  const DeviceContext context{config.backend,   &clock(),          config.run.seed, config.source,
+                              recorder.get(),   replay.get(),      scenario.get(),  navigation.get(),
+                              config.navigation, mapping.get(),    config.mapping};
   for (const DeviceConfig& d : config.devices) {
     STRATA_TRY(device, make_device(d, context));
     STRATA_CHECK(device->register_tasks(*executive));
@@ -154,10 +186,10 @@ core::InitStatus Daemon::Impl::init() {
   if (navigation) {
     STRATA_CHECK(add_task(navigation.get(), kNavigationPeriod, kNavigationPriority, kNavigationModelledCost));
   }
-  if (recorder && scenario) {
-    STRATA_TRY(task, TruthTask::attach(*scenario, *recorder));
-    truth = std::move(task);
-    STRATA_CHECK(add_task(truth.get(), TruthTask::kPeriod, kTruthPriority, kTruthModelledCost));
+  if (truth) STRATA_CHECK(add_task(truth.get(), TruthTask::kPeriod, kTruthPriority, kTruthModelledCost));
+  if (mapping) {
+    STRATA_CHECK(add_task(mapping.get(), kMappingPeriod, kMappingPriority, kMappingModelledCost));
+    STRATA_CHECK(add_task(&mapping->io_task(), kTileIoPeriod, kTileIoPriority, kTileIoModelledCost));
   }
   if (recorder) {
     STRATA_CHECK(recorder->open());
@@ -186,6 +218,53 @@ void Daemon::Impl::run_sim(const std::atomic<bool>& stop, const ProgressFn& prog
     }
     if (progress) progress(duration.ns > 0 ? sim->elapsed().to_seconds() / duration.to_seconds() : -1.0);
   }
+}
+
+// After the tasks have stopped: the last samples in, every tile on disk, then the configured exports.
+MappingSummary Daemon::Impl::finish_mapping(std::vector<std::string>& warnings) {
+  MappingSummary m;
+  m.enabled = true;
+  m.dir = config.mapping.dir.string();
+  const core::InitStatus flushed = mapping->finish();
+  m.flushed = flushed.ok();
+  if (!flushed.ok()) warnings.push_back("mapping: " + flushed.error().message);
+  const MappingStatus s = mapping->status();
+  m.poses = s.poses;
+  m.scans = s.scans;
+  m.depth_frames = s.depth_frames;
+  m.camera_frames = s.camera_frames;
+  m.input_drops = s.input_drops;
+  m.no_pose = s.no_pose;
+  m.pose_too_old = s.pose_too_old;
+  m.pose_gap = s.pose_gap;
+  m.bad_frames = s.bad_frames;
+  m.rays = s.map.rays_integrated;
+  m.depth_points = s.map.depth_points_used;
+  m.ortho_cells = s.map.ortho_cells_written;
+  m.ortho_frames_without_dsm = s.map.ortho_frames_without_dsm;
+  m.cell_updates = s.map.cell_updates;
+  m.cell_updates_deferred = s.map.cell_updates_deferred;
+  m.tiles_evicted = s.pool.tiles_evicted;
+  m.tile_write_failures = s.pool.write_failures;
+  m.tiles_damaged = s.pool.loads_damaged;
+  m.tile_slots = s.tile_slots;
+  m.resident_bytes = s.resident_bytes;
+  mapper::TileStore& store = mapping->store();
+  m.tiles_stored = store.list_tiles().size();
+  if (s.no_pose > 0 && s.poses == 0) warnings.push_back("mapping: no pose ever came (navigation never aligned?): nothing was mapped");
+  if (config.mapping.exports.to.empty()) return m;
+  m.exported_to = config.mapping.exports.to.string();
+  MapLayers layers;
+  std::string unknown;  // checked when the config was read
+  if (config.mapping.exports.layers.empty()) {
+    layers = default_map_layers(store, stdout);
+  } else {
+    (void)add_map_layers(config.mapping.exports.layers, layers, unknown);
+  }
+  const std::vector<std::string> failures = export_map_layers(store, config.mapping.exports.to, layers, MapExportOptions{}, stdout);
+  m.exported = failures.empty();
+  for (const std::string& f : failures) warnings.push_back("mapping export: " + f);
+  return m;
 }
 
 void Daemon::Impl::run_linux(const std::atomic<bool>& stop) {
@@ -273,6 +352,7 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
                                            n.input_drops, n.poses};
     if (!n.aligned) summary.warnings.push_back("navigation: never aligned (the vehicle did not fly steadily faster than align_speed_m_s)");
   }
+  if (d.mapping) summary.mapping = d.finish_mapping(summary.warnings);
   // The summary records the devices as they ran; then they are put in a safe state.
   const core::InitStatus written = write_run_summary(d.config, *d.executive, d.devices, summary);
   for (auto& device : d.devices) device->shutdown();

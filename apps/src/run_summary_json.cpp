@@ -80,6 +80,23 @@ core::InitStatus write_run_summary(const DaemonConfig& config, const rtos_sim::E
       << ", \"fixes_rejected\": " << n.fixes_rejected << ", \"fixes_gated\": " << n.fixes_gated
       << ", \"input_drops\": " << n.input_drops << ", \"poses\": " << n.poses << "}";
   }
+  const MappingSummary& m = summary.mapping;
+  if (m.enabled) {
+    j << ",\n  \"mapping\": {\"dir\": " << json_quote(m.dir) << ", \"poses\": " << m.poses << ", \"scans\": " << m.scans
+      << ", \"depth_frames\": " << m.depth_frames << ", \"camera_frames\": " << m.camera_frames
+      << ", \"input_drops\": " << m.input_drops << ", \"no_pose\": " << m.no_pose << ", \"pose_too_old\": " << m.pose_too_old
+      << ", \"pose_gap\": " << m.pose_gap << ", \"bad_frames\": " << m.bad_frames << ", \"rays\": " << m.rays
+      << ", \"depth_points\": " << m.depth_points << ", \"ortho_cells\": " << m.ortho_cells
+      << ", \"ortho_frames_without_dsm\": " << m.ortho_frames_without_dsm << ", \"cell_updates\": " << m.cell_updates
+      << ", \"cell_updates_deferred\": " << m.cell_updates_deferred << ", \"tiles_stored\": " << m.tiles_stored
+      << ", \"tiles_evicted\": " << m.tiles_evicted << ", \"tile_write_failures\": " << m.tile_write_failures
+      << ", \"tiles_damaged\": " << m.tiles_damaged << ", \"tile_slots\": " << m.tile_slots
+      << ", \"resident_bytes\": " << m.resident_bytes << ", \"flushed\": " << (m.flushed ? "true" : "false");
+    if (!m.exported_to.empty()) {
+      j << ", \"exported_to\": " << json_quote(m.exported_to) << ", \"exported\": " << (m.exported ? "true" : "false");
+    }
+    j << "}";
+  }
   const ReplaySummary& p = summary.replay;
   if (p.enabled) {
     j << ",\n  \"replay\": {\"log\": " << json_quote(config.replay.log.string()) << ", \"data_events\": " << p.data_events

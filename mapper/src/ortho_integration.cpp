@@ -10,10 +10,11 @@ namespace strata::mapper {
 
 namespace {
 
-// DSM heights of resident tiles, with the last tile cached (marching along a ray stays in one tile).
+// DSM heights of resident tiles (the ground plane where a resident tile has none), with the last
+// tile cached (marching along a ray stays in one tile).
 class HeightReader {
  public:
-  explicit HeightReader(const TilePool& pool) : pool_(pool) {}
+  HeightReader(const TilePool& pool, double ground_height_m) : pool_(pool), ground_m_(static_cast<float>(ground_height_m)) {}
   float at(CellIndex c) {
     const TileKey key = tile_of(c);
     if (!(key == key_)) {
@@ -22,11 +23,12 @@ class HeightReader {
     }
     if (tile_ == nullptr) return std::numeric_limits<float>::quiet_NaN();
     const auto k = static_cast<std::size_t>(offset_in_tile(c));
-    return tile_->elevation.count[k] > 0 ? tile_->elevation.height_m[k] : std::numeric_limits<float>::quiet_NaN();
+    return tile_->elevation.count[k] > 0 ? tile_->elevation.height_m[k] : ground_m_;
   }
 
  private:
   const TilePool& pool_;
+  float ground_m_;
   TileKey key_{INT32_MIN, INT32_MIN};
   const Tile* tile_ = nullptr;
 };
@@ -75,8 +77,9 @@ void TileMap::integrate_ortho(const ColorImageView& image, const PinholeCamera& 
     ++counters_.samples_outside_map;
     return;
   }
-  HeightReader dsm(*pool_);
-  const double nadir_height = static_cast<double>(dsm.at(grid.cell_of(C.x(), C.y())));
+  HeightReader dsm(*pool_, cfg.ground_height_m);
+  double nadir_height = static_cast<double>(dsm.at(grid.cell_of(C.x(), C.y())));
+  if (std::isnan(nadir_height)) nadir_height = cfg.ground_height_m;  // the tile below is not in memory yet
   if (std::isnan(nadir_height)) {
     ++counters_.ortho_frames_without_dsm;
     return;

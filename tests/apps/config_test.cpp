@@ -55,7 +55,7 @@ TEST(Config, ErrorsNameFileKeyAndLine) {
             "config test.yaml: backend: must be 'sim', 'linux' or 'replay', got 'cuda' (line 2)");
   EXPECT_EQ(error_of("output_dir: o\nhelth: {}\n"),
             "config test.yaml: helth: unknown key (known here: backend, output_dir, run, health, scheduler, "
-            "devices, record, replay, sim, navigation) (line 2)");
+            "devices, record, replay, sim, navigation, mapping) (line 2)");
   EXPECT_EQ(error_of("output_dir: o\nrun:\n  duration_s: -3\n"),
             "config test.yaml: run.duration_s: must be between 0 and 1e+07, got -3 (line 3)");
   EXPECT_EQ(error_of("backend: sim\n"), "config test.yaml: output_dir: missing (where health and outputs are written) (line 1)");

@@ -78,7 +78,7 @@ TEST(Daemon, SixtySimulatedSecondsWithRplidarWithoutAllocation) {
 // rate, nothing allocated after start-up, no deadline missed, no error, and no drop but the one camera
 // frame captured before the gimbal's first attitude sample.
 TEST(Daemon, ShippedSimDefaultRunsEveryDeviceAtItsRate) {
-  auto loaded = load_config(STRATA_SOURCE_DIR "/apps/configs/sim-default.yaml");
+  auto loaded = load_config(STRATA_SOURCE_DIR "/apps/configs/sim-devices.yaml");
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   DaemonConfig config = loaded.value();
   config.output_dir = fresh_dir("daemon_sim_default");

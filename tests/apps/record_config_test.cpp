@@ -57,7 +57,7 @@ TEST(RecordConfig, EveryBadKeyNamesFileKeyAndLine) {
             "config rec.yaml: record: expected a mapping with at least 'path' (e.g. record: {path: run.mcap}) (line 2)");
   EXPECT_EQ(error_of("output_dir: o\nrecrd: {path: a.mcap}\n"),
             "config rec.yaml: recrd: unknown key (known here: backend, output_dir, run, health, scheduler, devices, "
-            "record, replay, sim, navigation) (line 2)");
+            "record, replay, sim, navigation, mapping) (line 2)");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mapping/mapping_task.hpp"
 #include "strata/apps/mount_config.hpp"
 #include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
@@ -65,9 +66,15 @@ class DepthConsumer final : public core::Task {
   void step(core::Timestamp) override {
     d4::DepthFrame f;
     while (queue_.try_pop(f)) {
+      if (mapping_) hand_to_mapper(f);
       if (tap_.images) record(f);
       (void)pool_.release(f.buffer);
     }
+  }
+  // Start-up only: every frame also goes to the mapper, with the intrinsics the device reported.
+  void set_mapping(MappingTask& mapping, const d4::DepthCalibration& calibration) {
+    mapping_ = &mapping;
+    calibration_ = &calibration;
   }
   // Start-up only: also sizes the millimetre image for devices whose depth unit is not 1 mm.
   void set_record_tap(const DepthRecordTap& tap, std::size_t max_pixels) {
@@ -94,6 +101,12 @@ class DepthConsumer final : public core::Task {
                        camera_info_message(tap_.frame_id, f.capture, f.width, f.height, in.fx, in.fy, in.ppx, in.ppy));
   }
 
+  void hand_to_mapper(const d4::DepthFrame& f) {
+    const d4::DepthIntrinsics& in = calibration_->intrinsics;
+    const std::span<const std::byte> pixels = pool_.data(f.buffer);
+    mapping_->push_depth(DepthFrameView{f.capture, f.width, f.height, f.depth_units_m, in.fx, in.fy, in.ppx, in.ppy, pixels});
+  }
+
   // ROS's 16UC1 depth is millimetres (REP 118): a device set to another unit has its counts scaled
   // (rounded, saturating; the device channel keeps the counts as they came).
   std::span<const std::uint8_t> in_millimetres(std::span<const std::uint8_t> z16, double units_m) {
@@ -111,6 +124,8 @@ class DepthConsumer final : public core::Task {
   core::BufferPool& pool_;
   DepthRecordTap tap_;
   std::vector<std::uint16_t> millimetres_;
+  MappingTask* mapping_ = nullptr;
+  const d4::DepthCalibration* calibration_ = nullptr;
 };
 
 struct ImuRecordTap {
@@ -217,6 +232,13 @@ class D435iDevice final : public DeviceRuntime {
     return core::Ok{};
   }
 
+  // Start-up: the depth frames also go to the mapper (the camera at its mount).
+  core::InitStatus attach_mapping(MappingTask& mapping, const sim::SensorMount& mount) {
+    STRATA_CHECK(mapping.set_depth(sim::T_body_sensor(mount), depth_config_.frame_bytes()));
+    depth_consumer_->set_mapping(mapping, depth_->calibration());
+    return core::Ok{};
+  }
+
   void shutdown() override {}
 
  private:
@@ -258,6 +280,13 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
   depth_config.height = static_cast<std::uint16_t>(height);
   depth_config.fps = static_cast<int>(fps);
 
+  // Looking forward from the nose by default; `mount` places the depth optical frame (x right, y down,
+  // z forward).
+  sim::SensorMount nose;
+  nose.q_body_sensor = q_body_forward_optical();
+  nose.p_body_sensor_m = Eigen::Vector3d(0.15, 0.0, 0.0);
+  STRATA_TRY(mount, read_mount(r, s, nose));
+
   auto pool = std::make_unique<core::BufferPool>();
   STRATA_CHECK(pool->init(kDepthBuffers, depth_config.frame_bytes(), ("d435i depth " + config.name).c_str()));
 
@@ -280,13 +309,8 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
     emulator_config.require_commit = true;
     emulator_config.depth_units_um = static_cast<std::uint32_t>(depth_units_um);
     if (context.scenario) {
-      // Looking forward from the nose by default; `mount` places the depth optical frame (x right,
-      // y down, z forward), and the IMU sits beside it with the same axes (the module's IMU values
-      // are reported in the depth frame's axes).
-      sim::SensorMount nose;
-      nose.q_body_sensor = q_body_forward_optical();
-      nose.p_body_sensor_m = Eigen::Vector3d(0.15, 0.0, 0.0);
-      STRATA_TRY(mount, read_mount(r, s, nose));
+      // The IMU sits beside the depth camera with the same axes (the module's IMU values are reported
+      // in the depth frame's axes).
       sim::D435iScene scene;
       scene.scene = context.scenario->scene();
       scene.depth_mount = mount;
@@ -313,6 +337,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_d435i_device(const DeviceC
   auto device = std::make_unique<D435iDevice>(config.name, std::move(parts), std::move(pool), *context.clock, imu_config,
                                               depth_config);
   if (context.recorder) STRATA_CHECK(device->attach_recorder(*context.recorder));
+  if (context.mapping && context.mapping_config.depth == config.name) STRATA_CHECK(device->attach_mapping(*context.mapping, mount));
   return std::unique_ptr<DeviceRuntime>(std::move(device));
 }
 

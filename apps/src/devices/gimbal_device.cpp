@@ -4,6 +4,7 @@
 #include <atomic>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mapping/mapping_task.hpp"
 #include "strata/apps/mount_config.hpp"
 #include "strata/apps/sim_scenario.hpp"
 #include "strata/sim/world_camera.hpp"
@@ -73,12 +74,14 @@ class FrameConsumer final : public core::Task {
   void step(core::Timestamp) override {
     gb::GimbalCameraFrame f;
     while (queue_.try_pop(f)) {
+      if (mapping_) hand_to_mapper(f);
       if (tap_.images) record(f);
       (void)pool_.release(f.frame.buffer);
       frames_.fetch_add(1, std::memory_order_relaxed);
     }
   }
   void set_record_tap(const FrameRecordTap& tap) { tap_ = tap; }  // start-up only
+  void set_mapping(MappingTask& mapping) { mapping_ = &mapping; }  // start-up only
   const FrameRecordTap& record_tap() const { return tap_; }
 
  private:
@@ -105,11 +108,26 @@ class FrameConsumer final : public core::Task {
     tap_.small->record(tap_.attitude_channel, t, attitude);
   }
 
+  void hand_to_mapper(const gb::GimbalCameraFrame& f) {
+    const hal::VideoFrame& v = f.frame;
+    const std::span<const std::byte> pixels = pool_.data(v.buffer);
+    CameraFrameView view;
+    view.capture = v.capture_time;
+    view.width = static_cast<int>(v.format.width);
+    view.height = static_cast<int>(v.format.height);
+    view.pixel_format = v.format.pixel_format;
+    view.stride_bytes = v.format.height > 0 ? v.bytes / v.format.height : 0;
+    view.pixels = pixels.first(std::min(pixels.size(), v.bytes));
+    view.q_body_camera_frd = Eigen::Quaterniond(f.q_body_camera.w, f.q_body_camera.x, f.q_body_camera.y, f.q_body_camera.z);
+    mapping_->push_camera(view);
+  }
+
   std::string name_;
   gb::GimbalCameraFrames::Queue& queue_;
   core::BufferPool& pool_;
   std::atomic<std::uint64_t> frames_{0};
   FrameRecordTap tap_;
+  MappingTask* mapping_ = nullptr;
 };
 
 struct SimParts {
@@ -190,6 +208,27 @@ class GimbalDevice final : public DeviceRuntime {
     return core::Ok{};
   }
 
+  // Start-up, after set_intrinsics: the frames also go to the mapper, orthorectified at the gimbal's
+  // attitude from its mount.
+  core::InitStatus attach_mapping(MappingTask& mapping, const sim::SensorMount& mount) {
+    const hal::VideoFormat& format = camera_->format();
+    mapper::PinholeCamera camera;
+    camera.width_px = static_cast<int>(format.width);
+    camera.height_px = static_cast<int>(format.height);
+    camera.fx = intrinsics_.fx;
+    camera.fy = intrinsics_.fy;
+    camera.cx = intrinsics_.cx;
+    camera.cy = intrinsics_.cy;
+    camera.k1 = intrinsics_.distortion[0];
+    camera.k2 = intrinsics_.distortion[1];
+    camera.p1 = intrinsics_.distortion[2];
+    camera.p2 = intrinsics_.distortion[3];
+    camera.k3 = intrinsics_.distortion[4];
+    STRATA_CHECK(mapping.set_camera(camera, sim::T_body_sensor(mount)));
+    consumer_->set_mapping(mapping);
+    return core::Ok{};
+  }
+
   void shutdown() override {}
 
  private:
@@ -258,7 +297,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
                                                                     const DeviceContext& context) {
   const ConfigReader r(context.source, "devices." + config.name);
   const YAML::Node& s = config.settings;
-  STRATA_CHECK(r.only_keys(s, {"can", "video", "width", "height", "fps", "gimbal_node", "local_node", "pitch_deg",
+  STRATA_CHECK(r.only_keys(s, {"can", "video", "width", "height", "fps", "gimbal_node", "local_node", "pitch_deg", "yaw_deg",
                                "intrinsics", "mount"}));
   STRATA_TRY(intrinsics, read_intrinsics(r, s));
   STRATA_TRY(width, r.integer_or(s, "width", 1920, 16, 8192));
@@ -267,14 +306,20 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
   STRATA_TRY(gimbal_node, r.integer_or(s, "gimbal_node", 42, 1, 127));
   STRATA_TRY(local_node, r.integer_or(s, "local_node", 10, 1, 127));
   STRATA_TRY(pitch_deg, r.number_or(s, "pitch_deg", -90.0, -120.0, 45.0));
+  STRATA_TRY(yaw_deg, r.number_or(s, "yaw_deg", 0.0, -360.0, 360.0));
   STRATA_TRY(can_name, r.string_or(s, "can", "can0"));
   STRATA_TRY(video_path, r.string_or(s, "video", "/dev/video0"));
   gb::GimbalDriverConfig driver_config;
   driver_config.gimbal_node_id = static_cast<std::uint8_t>(gimbal_node);
   driver_config.local_node_id = static_cast<std::uint8_t>(local_node);
   driver_config.target_pitch_deg = pitch_deg;
+  driver_config.target_yaw_deg = yaw_deg;
   const hal::VideoFormat format{static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
                                 hal::fourcc('R', 'G', 'B', '3'), static_cast<std::uint32_t>(fps)};
+  // Under the body by default.
+  sim::SensorMount below;
+  below.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, -0.1);
+  STRATA_TRY(mount, read_mount(r, s, below));
 
   auto pool = std::make_unique<core::BufferPool>();
   STRATA_CHECK(pool->init(kFrameBuffers, format.frame_bytes(), ("gimbal camera " + config.name).c_str()));
@@ -291,6 +336,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
                                                  std::move(tapped_video), std::move(pool), *context.clock, driver_config);
     device->set_intrinsics(intrinsics);
     if (context.recorder) STRATA_CHECK(device->attach_recorder(*context.recorder));
+    if (context.mapping && context.mapping_config.camera == config.name) STRATA_CHECK(device->attach_mapping(*context.mapping, mount));
     return std::unique_ptr<DeviceRuntime>(std::move(device));
   };
   if (io.replaying()) {
@@ -304,10 +350,7 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_gimbal_device(const Device
     gimbal_config.node_id = driver_config.gimbal_node_id;
     gimbal_config.seed = context.seed;
     if (context.scenario) {
-      // Under the body by default; the camera renders the world at the gimbal's lagged attitude.
-      sim::SensorMount below;
-      below.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, -0.1);
-      STRATA_TRY(mount, read_mount(r, s, below));
+      // The camera renders the world at the gimbal's lagged attitude.
       gimbal_config.trajectory = &context.scenario->trajectory();
       parts.gimbal = std::make_unique<sim::DroneCanGimbalEmulator>(gimbal_config);
       sim::WorldCameraConfig camera_config;

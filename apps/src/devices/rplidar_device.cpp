@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "strata/apps/device_io.hpp"
+#include "strata/apps/mapping/mapping_task.hpp"
 #include "strata/apps/mount_config.hpp"
 #include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
@@ -27,6 +28,7 @@ constexpr core::Duration kConsumerCost = core::Duration::microseconds(20);
 constexpr std::size_t kRecordSlots = 8;  // revolutions: 0.5 s at the A2's top 15 Hz
 // The serial traffic: at 256000 baud a 20 ms recorder period brings about 512 bytes, read every 5 ms.
 constexpr IoBudget kSerialIo{128, 1024};
+constexpr double kMaxRange_m = 12.0;  // the A2's rated range (both models)
 
 using RevolutionConsumer = QueueDrainTask<rp::RplidarDriver::RevolutionQueue, rp::Revolution>;
 
@@ -78,17 +80,24 @@ class RplidarDevice final : public DeviceRuntime {
     STRATA_TRY(channel, recorder.add_channel<core::ros2::LaserScan>("/" + name_ + "/scan"));
     stream_ = stream;
     channel_ = channel;
-    consumer_->set_on_item(&RplidarDevice::record_scan, this);
+    consumer_->set_on_item(&RplidarDevice::on_revolution, this);
     return core::Ok{};
+  }
+  // Start-up: every revolution also goes to the mapper.
+  void attach_mapping(MappingTask& mapping, const sim::SensorMount& mount) {
+    mapping.set_lidar(sim::T_body_sensor(mount), kMaxRange_m);
+    mapping_ = &mapping;
+    consumer_->set_on_item(&RplidarDevice::on_revolution, this);
   }
 
   void shutdown() override { driver_->shutdown(); }
 
  private:
-  static void record_scan(void* self, const rp::Revolution& rev) {
+  static void on_revolution(void* self, const rp::Revolution& rev) {
     auto& d = *static_cast<RplidarDevice*>(self);
     if (rev.count == 0) return;
-    d.stream_->record(d.channel_, rev.points[0].time, scan_message(d.name_, rev, d.ranges_m_, d.intensities_));
+    if (d.mapping_) d.mapping_->push_scan(rev);
+    if (d.stream_) d.stream_->record(d.channel_, rev.points[0].time, scan_message(d.name_, rev, d.ranges_m_, d.intensities_));
   }
   rp::DriverConfig with_task_name(rp::DriverConfig c) const {
     c.task_name = task_name_;
@@ -105,13 +114,15 @@ class RplidarDevice final : public DeviceRuntime {
   core::Duration period_;
   RecordStream* stream_ = nullptr;
   std::uint16_t channel_ = 0;
+  MappingTask* mapping_ = nullptr;
   std::array<float, rp::kMaxPointsPerRevolution> ranges_m_{};  // the consumer's encoding scratch
   std::array<float, rp::kMaxPointsPerRevolution> intensities_{};
 };
 
-core::InitResult<std::unique_ptr<DeviceRuntime>> with_recording(std::unique_ptr<RplidarDevice> device,
-                                                                const DeviceContext& context) {
+core::InitResult<std::unique_ptr<DeviceRuntime>> with_consumers(std::unique_ptr<RplidarDevice> device,
+                                                                const DeviceContext& context, const sim::SensorMount& mount) {
   if (context.recorder) STRATA_CHECK(device->attach_recorder(*context.recorder));
+  if (context.mapping && context.mapping_config.lidar == device->name()) device->attach_mapping(*context.mapping, mount);
   return std::unique_ptr<DeviceRuntime>(std::move(device));
 }
 }  // namespace
@@ -142,14 +153,18 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
   STRATA_TRY(period_ms, r.integer_or(s, "period_ms", 5, 1, 50));
   STRATA_TRY(port_path, r.string_or(s, "port", ""));
   const core::Duration period = core::Duration::milliseconds(period_ms);
+  // On top of the vehicle by default, scanning level.
+  sim::SensorMount on_top;
+  on_top.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.12);
+  STRATA_TRY(mount, read_mount(r, s, on_top));
 
   DeviceIo io(config, context);
   const auto make = [&](std::unique_ptr<sim::RplidarEmulator> emulator,
                         std::unique_ptr<hal::SerialPort> port) -> core::InitResult<std::unique_ptr<DeviceRuntime>> {
     STRATA_TRY(tapped, io.tap(std::move(port), "serial", kSerialIo));
-    return with_recording(std::make_unique<RplidarDevice>(config.name, std::move(emulator), std::move(tapped),
+    return with_consumers(std::make_unique<RplidarDevice>(config.name, std::move(emulator), std::move(tapped),
                                                           *context.clock, driver_config, period),
-                          context);
+                          context, mount);
   };
   if (io.replaying()) {
     STRATA_TRY(port, io.replay_serial("serial"));
@@ -163,10 +178,6 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_rplidar_device(const Devic
     emulator_config.model = model;
     emulator_config.seed = context.seed;
     if (context.scenario) {
-      // On top of the vehicle by default, scanning level.
-      sim::SensorMount on_top;
-      on_top.p_body_sensor_m = Eigen::Vector3d(0.0, 0.0, 0.12);
-      STRATA_TRY(mount, read_mount(r, s, on_top));
       sim::RplidarScene scene;
       scene.scene = context.scenario->scene();
       scene.mount = mount;

@@ -70,6 +70,7 @@ struct NavigationTask::Impl {
   // Output.
   RecordStream* pose_stream = nullptr;
   std::uint16_t pose_channel = 0;
+  PoseQueue* pose_output = nullptr;
   core::Duration pose_period{};
   core::Timestamp next_pose{};
   // Status, read by other threads.
@@ -136,6 +137,8 @@ core::InitStatus NavigationTask::attach_recorder(Recorder& recorder) {
   impl_->pose_channel = channel;
   return core::Ok{};
 }
+
+void NavigationTask::set_pose_output(PoseQueue& queue) { impl_->pose_output = &queue; }
 
 void NavigationTask::push_inertial(const InertialSample& s) {
   if (!impl_->inertial.try_push(s)) bump(impl_->input_drops);
@@ -263,6 +266,7 @@ bool NavigationTask::Impl::align(core::Timestamp epoch, const drivers::gnss::Gns
 
 void NavigationTask::Impl::publish(const est::NominalState& x) {
   bump(poses);
+  if (pose_output != nullptr && !pose_output->try_push(TimedPose{x.t, x.p_world_body_m, x.q_world_body})) bump(input_drops);
   if (pose_stream == nullptr) return;
   pose_stream->record(pose_channel, x.t, pose_message("world", x.t, x.p_world_body_m, x.q_world_body));
 }

@@ -16,7 +16,7 @@ hal::CanFilter type_filter(std::uint16_t data_type_id) {
 
 GimbalDriver::GimbalDriver(std::string name, hal::CanBus& bus, const core::Clock& clock, const GimbalDriverConfig& config)
     : name_(std::move(name)), bus_(bus), clock_(clock), config_(config) {
-  const Quaternion q = from_pitch(config_.target_pitch_deg * kPi / 180.0);
+  const Quaternion q = from_yaw_pitch(config_.target_yaw_deg * kPi / 180.0, config_.target_pitch_deg * kPi / 180.0);
   command_.gimbal_id = config_.gimbal_id;
   command_.mode = GimbalMode::orientation_fixed_frame;
   command_.quaternion = {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z), static_cast<float>(q.w)};

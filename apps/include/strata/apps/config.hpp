@@ -3,6 +3,7 @@
 // and, where yaml-cpp knows it, the line. The schema is documented in docs/configuration.md.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,33 @@ struct NavigationConfig {
   bool enabled() const { return !imu.empty(); }
 };
 
+// `mapping:` - the tiled map the daemon builds in flight (apps/mapping/mapping_task.hpp), from the
+// named devices' samples at the poses of `pose`.
+enum class MapPoseSource : std::uint8_t {
+  navigation,  // the daemon's navigation (needs `navigation:`)
+  truth,       // the simulated flight's true pose (backend sim with `sim:`): the mapper's own error
+};
+
+struct MapExportConfig {
+  std::filesystem::path to;         // empty: no export at shutdown; relative to output_dir
+  std::vector<std::string> layers;  // empty: every layer the map and the build can give
+};
+
+struct MappingConfig {
+  std::filesystem::path dir;  // the map directory (tiles + map.txt); empty: no mapping
+  double resolution_m = 0.1;
+  std::size_t budget_mib = 64;
+  MapPoseSource pose = MapPoseSource::navigation;
+  std::string lidar, depth, camera;  // rplidar, d435i and gimbal devices feeding the map (each optional)
+  // Where the DSM has no height the orthophoto drapes onto the plane at this world height (NaN: only
+  // onto the DSM). A flat-ground survey without a surface model.
+  double ground_height_m = std::numeric_limits<double>::quiet_NaN();
+  double prefetch_radius_m = 0.0;  // 0: from the sensors (the camera's footprint, the depth/lidar range)
+  double flush_period_s = 5.0;     // dirty tiles go to disk at least this often (what a power cut can lose)
+  MapExportConfig exports;
+  bool enabled() const { return !dir.empty(); }
+};
+
 // `replay:` (backend: replay) - the log whose device channels answer the drivers.
 struct ReplayConfig {
   std::filesystem::path log;
@@ -92,6 +120,7 @@ struct DaemonConfig {
   ReplayConfig replay;
   ScenarioConfig sim;
   NavigationConfig navigation;
+  MappingConfig mapping;
   std::vector<DeviceConfig> devices;
 };
 

@@ -37,6 +37,21 @@ struct NavigationSummary {
   std::uint64_t input_drops = 0, poses = 0;
 };
 
+// `mapping:` - what the mapper took and made, and the exports at shutdown.
+struct MappingSummary {
+  bool enabled = false;
+  std::string dir;
+  std::uint64_t poses = 0, scans = 0, depth_frames = 0, camera_frames = 0;
+  std::uint64_t input_drops = 0, no_pose = 0, pose_too_old = 0, pose_gap = 0, bad_frames = 0;
+  std::uint64_t rays = 0, depth_points = 0, ortho_cells = 0, ortho_frames_without_dsm = 0;
+  std::uint64_t cell_updates = 0, cell_updates_deferred = 0;
+  std::uint64_t tiles_stored = 0, tiles_evicted = 0, tile_write_failures = 0, tiles_damaged = 0;
+  std::size_t tile_slots = 0, resident_bytes = 0;
+  bool flushed = false;                // every tile on disk at the end
+  std::string exported_to;             // empty: no export configured
+  bool exported = false;
+};
+
 // backend: replay - how the log answered the drivers, all devices together.
 struct ReplaySummary {
   bool enabled = false;
@@ -57,6 +72,7 @@ struct RunSummary {
   RecordSummary record;
   ReplaySummary replay;
   NavigationSummary navigation;
+  MappingSummary mapping;
 };
 
 // Called from the main thread after each slice of a simulated run: the fraction done in [0, 1], or
@@ -72,7 +88,8 @@ class Daemon {
 
   // Runs until stop_requested becomes true or the configured duration has passed. Writes
   // output_dir/health.jsonl while running and output_dir/summary.json at the end; with `record:`
-  // also the MCAP log, closed (summary and footer) when the run ends.
+  // also the MCAP log, closed (summary and footer) when the run ends; with `mapping:` the map
+  // directory, flushed when the run ends, and its exports when configured.
   core::InitResult<RunSummary> run(const std::atomic<bool>& stop_requested, const ProgressFn& progress = {});
 
  private:

@@ -41,6 +41,7 @@ class Recorder;
 class ReplaySession;
 class SimScenario;
 class NavigationTask;
+class MappingTask;
 
 struct DeviceContext {
   Backend backend = Backend::sim;
@@ -52,6 +53,8 @@ struct DeviceContext {
   const SimScenario* scenario = nullptr;  // sim backend with `sim:` - the world and flight to follow
   NavigationTask* navigation = nullptr;   // with `navigation:` - where the named IMU and GNSS hand over
   NavigationConfig navigation_config{};
+  MappingTask* mapping = nullptr;         // with `mapping:` - where the named lidar, depth camera and gimbal hand over
+  MappingConfig mapping_config{};
 };
 
 using DeviceFactory = core::InitResult<std::unique_ptr<DeviceRuntime>> (*)(const DeviceConfig&, const DeviceContext&);

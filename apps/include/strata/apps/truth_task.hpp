@@ -1,7 +1,9 @@
 #pragma once
-// Records the simulated vehicle's true pose (config `sim:` with `record:`): /truth/pose as
-// geometry_msgs/msg/PoseStamped, T_world_body at each period in frame "world" (ENU), from the
-// scenario's trajectory at the simulated clock's time, so that a log carries its own ground truth.
+// The simulated vehicle's true pose (config `sim:`), from the scenario's trajectory at the simulated
+// clock's time, every period: into the log as /truth/pose (geometry_msgs/msg/PoseStamped, T_world_body
+// in frame "world", ENU) so that a log carries its own ground truth, and to the mapper when it maps
+// at the true pose (`mapping: {pose: truth}`).
+#include "strata/apps/pose_feed.hpp"
 #include "strata/apps/record_stream.hpp"
 #include "strata/apps/recorder.hpp"
 #include "strata/apps/sim_scenario.hpp"
@@ -13,18 +15,22 @@ class TruthTask final : public core::Task {
  public:
   static constexpr core::Duration kPeriod = core::Duration::milliseconds(10);  // 100 Hz
 
-  TruthTask(const SimScenario& scenario, RecordStream& stream, std::uint16_t channel)
-      : scenario_(scenario), stream_(stream), channel_(channel) {}
+  explicit TruthTask(const SimScenario& scenario) : scenario_(scenario) {}
   // Start-up: the stream and channel in the recorder.
-  static core::InitResult<std::unique_ptr<TruthTask>> attach(const SimScenario& scenario, Recorder& recorder);
+  core::InitStatus attach_recorder(Recorder& recorder);
+  // Start-up: the mapper's pose queue (full: counted in drops()).
+  void set_pose_output(PoseQueue& queue) { output_ = &queue; }
 
   std::string_view name() const override { return "truth"; }
   void step(core::Timestamp now) override;
+  std::uint64_t drops() const { return drops_; }
 
  private:
   const SimScenario& scenario_;
-  RecordStream& stream_;
-  std::uint16_t channel_;
+  RecordStream* stream_ = nullptr;
+  std::uint16_t channel_ = 0;
+  PoseQueue* output_ = nullptr;
+  std::uint64_t drops_ = 0;
 };
 
 }  // namespace strata::apps

@@ -5,6 +5,7 @@
 // (non-finite or absurd coordinates), tile not in memory yet (requested; the update is deferred),
 // out of the sensor's valid range. Runs on the mapper task: no allocation, no blocking.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 
@@ -49,6 +50,9 @@ struct OrthoConfig {
   double occlusion_tolerance_m = 0.3;
   bool balance_exposure = true;      // scale the frame to match the mosaic where they overlap
   double min_gain = 0.5, max_gain = 2.0;
+  // Cells of resident tiles without a DSM height are draped at this height (NaN: only where the DSM
+  // has one): a flat-ground survey before, or without, a surface model.
+  double ground_height_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 // An RGB8 image, row-major, stride in bytes.
@@ -101,7 +105,7 @@ struct TileMapCounters {
   std::uint64_t elevation_rejected_below = 0;
   std::uint64_t elevation_raised = 0;
   std::uint64_t ortho_frames = 0;
-  std::uint64_t ortho_frames_without_dsm = 0;  // no DSM under the camera yet: nothing to drape onto
+  std::uint64_t ortho_frames_without_dsm = 0;  // no DSM (nor ground plane) under the camera yet: nothing to drape onto
   std::uint64_t ortho_cells_written = 0;
   std::uint64_t ortho_cells_occluded = 0;
   double last_exposure_gain = 1.0;

@@ -23,6 +23,7 @@
 
 #include "strata/apps/config.hpp"
 #include "strata/apps/navigation/imu_combiner.hpp"
+#include "strata/apps/pose_feed.hpp"
 #include "strata/apps/record_stream.hpp"
 #include "strata/core/spsc_queue.hpp"
 #include "strata/core/task.hpp"
@@ -64,6 +65,8 @@ class NavigationTask final : public core::Task {
   void set_antenna(const estimator::Vec3& antenna_body_m, std::uint32_t receiver_baud);
   // Start-up: the pose stream into the log.
   core::InitStatus attach_recorder(Recorder& recorder);
+  // Start-up: where each published pose also goes (the mapper); full queue: counted in input_drops.
+  void set_pose_output(PoseQueue& queue);
 
   // The devices' consumer tasks (one producer each).
   void push_inertial(const InertialSample& s);

@@ -26,6 +26,10 @@ struct GimbalDriverConfig {
   std::uint8_t gimbal_id = 0;        // gimbal_id field of the messages
   double command_rate_hz = 10.0;     // AngularCommand rate; 0 sends none
   double target_pitch_deg = -90.0;   // nadir
+  // The camera's heading in the fixed (NED) frame, degrees clockwise from north: at nadir the image's
+  // top points opposite to it and its width across it. A survey flown on east-west lines sets 90 so
+  // that the image's long side lies across the lines, as the survey planner assumes.
+  double target_yaw_deg = 0.0;
   core::Duration heartbeat_period = core::Duration::seconds(1);
   core::Duration offline_after = core::Duration::seconds(3);
   // attitude_at() does not interpolate across a longer gap between samples (lost Status messages).

@@ -38,5 +38,10 @@ inline Quaternion slerp(const Quaternion& a, Quaternion b, double u) {
 }
 // Pitch (rad, about body y) of a camera orientation: -pi/2 looks straight down (nadir) in FRD.
 inline Quaternion from_pitch(double pitch_rad) { return {0.0, std::sin(pitch_rad / 2), 0.0, std::cos(pitch_rad / 2)}; }
+// Yaw (rad, about z down: clockwise seen from above), then pitch: Rz(yaw) * Ry(pitch).
+inline Quaternion from_yaw_pitch(double yaw_rad, double pitch_rad) {
+  const double sy = std::sin(yaw_rad / 2), cy = std::cos(yaw_rad / 2), sp = std::sin(pitch_rad / 2), cp = std::cos(pitch_rad / 2);
+  return {-sy * sp, cy * sp, sy * cp, cy * cp};
+}
 
 }  // namespace strata::drivers::gimbal
