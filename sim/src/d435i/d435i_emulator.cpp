@@ -1,5 +1,7 @@
 #include "strata/sim/d435i_emulator.hpp"
 
+#include "depth_error_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <array>
@@ -257,17 +259,6 @@ ImuTruth D435iEmulator::imu_truth(core::Timestamp t) const {
   return imu_truth_at_mount(*sc.scene.trajectory, sc.imu_mount, t.to_seconds(), sc.gravity_world_m_s2);
 }
 
-double D435iEmulator::depth_noise(double sigma_m) {
-  if (noise_draws_left_ == 0) {
-    noise_bits_ = depth_rng_.next_u64();
-    noise_draws_left_ = 4;
-  }
-  const auto index = static_cast<std::size_t>(noise_bits_ & (kNormalTableSize - 1));
-  noise_bits_ >>= 16;
-  --noise_draws_left_;
-  return sigma_m * static_cast<double>(normal_table_[index]);
-}
-
 core::Status D435iEmulator::render_scene_frame(core::Timestamp t, std::span<std::uint8_t> z16_out) {
   if (!config_.scene) return core::Status{core::ErrorCode::invalid_argument, "D435i emulator: not in scene mode"};
   const std::size_t w = config_.width, h = config_.height;
@@ -285,43 +276,16 @@ core::Status D435iEmulator::render_scene_frame(core::Timestamp t, std::span<std:
     return status;
   }
   const double f_b = k.fx_px * std::abs(config_.optics.baseline_mm) * 1e-3;
-  const double sigma_per_z2 = sc.subpixel_rms_px / f_b;
-  const double counts_per_m = 1e6 / static_cast<double>(config_.depth_units_um);
   // The rules in float, as the image is.
-  const float jump = static_cast<float>(1.0 - sc.edge_jump_fraction);
-  const auto z_min = static_cast<float>(sc.min_depth_m), z_max = static_cast<float>(sc.max_depth_m);
-  const auto dark_per_m2 = static_cast<float>(sc.dark_albedo_per_m2);
-  const auto band_f_b = sc.left_band ? static_cast<float>(f_b) : 0.0f;
-  const float* z = truth_depth_m_.data();
-  const float* albedo = truth_albedo_.data();
-  std::uint8_t* out = z16_out.data();
-  for (std::size_t v = 0; v < h; ++v) {
-    const float* row = z + v * w;
-    const float* above = v > 0 ? row - w : nullptr;
-    const float* below = v + 1 < h ? row + w : nullptr;
-    for (std::size_t u = 0; u < w; ++u) {
-      const std::size_t i = v * w + u;
-      const float zf = row[u];
-      std::uint16_t counts = 0;
-      if (zf >= z_min && zf <= z_max && albedo[i] >= dark_per_m2 * zf * zf &&
-          static_cast<float>(u) * zf >= band_f_b) {
-        // The farther side of a discontinuity: a neighbour nearer by more than the jump (a miss, 0,
-        // is never nearer).
-        const float near_limit = zf * jump;
-        const auto nearer = [near_limit](float n) { return n > 0.0f && n < near_limit; };
-        const bool edge = (u > 0 && nearer(row[u - 1])) || (u + 1 < w && nearer(row[u + 1])) ||
-                          (above != nullptr && nearer(above[u])) || (below != nullptr && nearer(below[u]));
-        if (!edge) {
-          const double zm = static_cast<double>(zf);
-          // Rounded by truncation of a non-negative value: lround is a libm call on x86-64's baseline.
-          const double c = std::clamp((zm + depth_noise(sigma_per_z2 * zm * zm)) * counts_per_m + 0.5, 0.0, 65535.0);
-          counts = static_cast<std::uint16_t>(c);
-        }
-      }
-      out[2 * i] = static_cast<std::uint8_t>(counts);
-      out[2 * i + 1] = static_cast<std::uint8_t>(counts >> 8);
-    }
-  }
+  DepthErrorRules rules;
+  rules.min_depth_m = static_cast<float>(sc.min_depth_m);
+  rules.max_depth_m = static_cast<float>(sc.max_depth_m);
+  rules.dark_albedo_per_m2 = static_cast<float>(sc.dark_albedo_per_m2);
+  rules.near_fraction = static_cast<float>(1.0 - sc.edge_jump_fraction);
+  rules.band_f_b_px_m = sc.left_band ? static_cast<float>(f_b) : 0.0f;
+  rules.sigma_per_z2 = static_cast<float>(sc.subpixel_rms_px / f_b);
+  rules.counts_per_m = static_cast<float>(1e6 / static_cast<double>(config_.depth_units_um));
+  apply_depth_errors(rules, truth_depth_m_, truth_albedo_, w, h, normal_table_, depth_rng_, z16_out.data());
   return core::Status::success();
 }
 

@@ -106,7 +106,7 @@ MineWorld::FastTrace MineWorld::trace_fast(std::span<const RenderCell> frame, co
         incidence = az;
       }
       if (amplitude_m != 0.0) {
-        const double relief_m = amplitude_m * relief_.value(hit.a_m * relief_lattice_per_m_, hit.b_m * relief_lattice_per_m_);
+        const double relief_m = amplitude_m * relief_values_.value(hit.a_m * relief_lattice_per_m_, hit.b_m * relief_lattice_per_m_);
         // max(incidence, 0.2 |d|) with the square root only at grazing incidence.
         const bool steep = incidence >= 0.0 && incidence * incidence >= kMinIncidenceCosine * kMinIncidenceCosine * d_sq;
         t += relief_m / (steep ? incidence : kMinIncidenceCosine * std::sqrt(d_sq));
@@ -231,7 +231,7 @@ MineWorld::FastTrace MineWorld::trace_fast(std::span<const RenderCell> frame, co
     double t = t_exit;
     if (amplitude_m != 0.0) {
       // The exit plane's outward normal is the axis, so its cosine with d is a_w.
-      const double relief_m = amplitude_m * relief_.value(hit.a_m * relief_lattice_per_m_, hit.b_m * relief_lattice_per_m_);
+      const double relief_m = amplitude_m * relief_values_.value(hit.a_m * relief_lattice_per_m_, hit.b_m * relief_lattice_per_m_);
       const double min_incidence_sq = kMinIncidenceCosine * kMinIncidenceCosine * d_sq;
       t += a_w * a_w >= min_incidence_sq ? relief_m * inv_a : relief_m / (kMinIncidenceCosine * std::sqrt(d_sq));
     }

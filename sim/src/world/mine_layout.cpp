@@ -53,7 +53,8 @@ MineWorld::MineWorld(const MineGeometry& geometry, std::uint64_t seed)
     : geometry_(geometry),
       relief_lattice_per_m_(1.0 / geometry.relief_cell_m),
       relief_(seed),
-      texture_(seed ^ 0x5DEECE66DULL) {
+      relief_values_(relief_),
+      texture_(ValueNoise2d(seed ^ 0x5DEECE66DULL)) {
   build_cells();
 }
 
@@ -182,7 +183,7 @@ std::optional<double> MineWorld::ground_height_m(double x_m, double y_m) const {
   surface_frame(cells_[*cell], p_local, floor_hit);
   // The floor's outward normal is -z, so relief r lowers it to z = -r.
   return -geometry_.floor_relief_m *
-         relief_.value(floor_hit.a_m * relief_lattice_per_m_, floor_hit.b_m * relief_lattice_per_m_);
+         relief_values_.value(floor_hit.a_m * relief_lattice_per_m_, floor_hit.b_m * relief_lattice_per_m_);
 }
 
 Eigen::Vector3d MineWorld::centreline_point(double station_m) const {

@@ -1,7 +1,9 @@
 // MineWorld::render_row: the bulk of a depth image from a camera in a straight or chamber cell. Most
-// pixels see a wall, the floor, the roof or a support of the camera's own cell; for them the exit plane
-// is chosen by cross-multiplied distances, one division gives the depth and its relief, and supports are
-// found by support_hit's test on the one stretch where the ray can meet them. The other pixels (near a
+// pixels see a wall, the floor, the roof or a support of the camera's own cell. Along a row the ray's
+// components change sign at most once each and the plane it leaves the cell by changes a few times,
+// so the row is drawn in runs of one exit plane and fixed signs (render_run), whose loop needs no
+// selection by sign or surface: one division gives the depth and its relief, and supports are found
+// by support_hit's test on the one stretch where the ray can meet them. The other pixels (near a
 // corner of the supports' opening, the end faces, the way into the next cell) go to trace_pixel.
 #include <algorithm>
 #include <cmath>
@@ -23,7 +25,135 @@ double ceil_shifted(double x, double shift) {
   return shift - static_cast<double>(static_cast<std::int64_t>(shift - x));
 }
 
+// The first column after col (at most end) where d0 + c dc, as render_run computes it, is on the other
+// side of zero (> 0 or not) than at col. The computed value is monotonic in c, so the guess from the
+// root needs at most a few steps either way.
+int sign_change(double d0, double dc, int col, int end) {
+  const auto positive = [&](int c) { return d0 + static_cast<double>(c) * dc > 0.0; };
+  if (dc == 0.0) return end;
+  const bool at_col = positive(col);
+  const double root = -d0 / dc;
+  int c = root > static_cast<double>(end) ? end
+          : root < static_cast<double>(col + 1) ? col + 1
+                                                : static_cast<int>(root) + 1;
+  while (c > col + 1 && positive(c - 1) != at_col) --c;
+  while (c < end && positive(c) == at_col) ++c;
+  return c;
+}
+
 }  // namespace
+
+struct MineWorld::RowSetup {
+  // The ray of column c is d0 + c dc in the cell's frame, from the camera at o.
+  Eigen::Vector3d d0, dc, o;
+  // The run's signs (component > 0), and for them the distances from o to the planes ahead: the
+  // walls, floor or roof and end faces, and the supports' opening.
+  bool x_pos = false, y_pos = false, z_pos = false;
+  double gx = 0.0, gy = 0.0, gz = 0.0, g_inner_y = 0.0, g_inner_z = 0.0;
+  bool supports = false;
+  double inner_hw_m = 0.0, inner_top_m = 0.0;
+  double first_support_x_m = 0.0, spacing_m = 0.0, inv_spacing = 0.0, half_thickness_m = 0.0;
+  double last_support = 0.0, index_shift = 0.0;
+  double station_begin_m = 0.0, lattice_per_m = 0.0, max_range_sq_m2 = 0.0;
+  // The run's plane: relief amplitude and offset of its b coordinate (surface_frame's).
+  double amplitude_m = 0.0, b_offset_m = 0.0;
+  int end_col = 0;  // where a component of the ray changes sign (or the row ends)
+};
+
+template <bool kWall>
+int MineWorld::render_run(const RowSetup& r, int col, std::span<float> depth_row_m, std::span<float> albedo_row) const {
+  const bool with_albedo = !albedo_row.empty();
+  const Eigen::Vector3d& o = r.o;
+  const double g_w = kWall ? r.gy : r.gz;
+  const double min_incidence_sq = kMinIncidenceCosine * kMinIncidenceCosine;
+  double shade_index = -1.0, shade = 0.0;
+  for (; col < r.end_col; ++col) {
+    const auto column = static_cast<double>(col);
+    const double dx = r.d0.x() + column * r.dc.x();
+    const double dy = r.d0.y() + column * r.dc.y();
+    const double dz = r.d0.z() + column * r.dc.z();
+    const double ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
+    // exit_box's order: the wall unless the floor or roof is strictly nearer (t = g / a).
+    if (!(r.gz * ay < r.gy * az) != kWall) break;
+    const double a_w = kWall ? ay : az;
+    if (a_w == 0.0 || r.gx * a_w < g_w * ax) break;
+    const double inv_a = 1.0 / a_w;
+    const double t_exit = g_w * inv_a;
+    const double d_sq = dx * dx + dy * dy + dz * dz;
+    bool on_support = false;
+    double t_support = 0.0, support_index = 0.0;
+    if (r.supports) {
+      // Where the ray leaves the supports' opening, on the exit's axis (the floor is met inside the
+      // opening unless the ray reaches the legs first); near a corner, where it may leave by the other
+      // axis, trace_pixel decides.
+      double t_inner;
+      bool corner;
+      if constexpr (kWall) {
+        t_inner = r.g_inner_y * inv_a;
+        corner = r.z_pos && o.z() + t_inner * dz >= r.inner_top_m;
+      } else {
+        t_inner = r.z_pos ? r.g_inner_z * inv_a : t_exit;
+        corner = std::abs(o.y() + t_inner * dy) >= r.inner_hw_m;
+      }
+      if (corner) break;
+      if (t_inner < t_exit) {
+        // support_hit's test on the stretch [t_inner, t_exit]: a support at the stretch's start (its
+        // inner face), else the next support's near side if the stretch reaches it.
+        const double x_exit = o.x() + t_exit * dx;
+        const double rel = o.x() + t_inner * dx - r.first_support_x_m;
+        const double nearest =
+            std::clamp(floor_shifted(rel * r.inv_spacing + 0.5, r.index_shift), 0.0, r.last_support);
+        if (std::abs(rel - nearest * r.spacing_m) <= r.half_thickness_m) {
+          on_support = true;
+          t_support = t_inner;
+          support_index = nearest;
+        } else if (dx != 0.0) {
+          const double h = r.half_thickness_m;
+          const double next =
+              r.x_pos ? std::max(0.0, floor_shifted((rel + h) * r.inv_spacing, r.index_shift) + 1.0)
+                      : std::min(r.last_support, ceil_shifted((rel - h) * r.inv_spacing, r.index_shift) - 1.0);
+          const double face_x_m = r.first_support_x_m + next * r.spacing_m + (r.x_pos ? -h : h);
+          if (next >= 0.0 && next <= r.last_support && (r.x_pos ? face_x_m <= x_exit : face_x_m >= x_exit)) {
+            on_support = true;
+            t_support = (face_x_m - o.x()) / dx;
+            support_index = next;
+          }
+        }
+      }
+    }
+    const auto i = static_cast<std::size_t>(col);
+    if (on_support) [[unlikely]] {
+      const bool found = t_support * t_support * d_sq <= r.max_range_sq_m2;
+      depth_row_m[i] = found ? static_cast<float>(t_support) : 0.0f;
+      if (with_albedo) {
+        const double station_m = r.station_begin_m + (o.x() + t_support * dx);
+        const double b_m = (o.y() + t_support * dy) + (o.z() + t_support * dz);
+        if (support_index != shade_index) {  // a run meets a few support sets, pixel after pixel
+          shade_index = support_index;
+          shade = support_shade(support_index);
+        }
+        albedo_row[i] = found ? static_cast<float>(support_albedo_from_shade(shade, station_m, b_m)) : 0.0f;
+      }
+      continue;
+    }
+    const double station_m = r.station_begin_m + (o.x() + t_exit * dx);
+    const double b_m = (kWall ? o.z() + t_exit * dz : o.y() + t_exit * dy) + r.b_offset_m;
+    // The plane's outward normal is the axis, so its cosine with d is a_w / |d|.
+    const double relief_m = r.amplitude_m * relief_values_.value(station_m * r.lattice_per_m, b_m * r.lattice_per_m);
+    double per_incidence = inv_a;
+    if (a_w * a_w < min_incidence_sq * d_sq) [[unlikely]] per_incidence = 1.0 / (kMinIncidenceCosine * std::sqrt(d_sq));
+    const double t = t_exit + relief_m * per_incidence;
+    // trace() drops a hit whose nominal plane or relief-displaced surface is out of range.
+    const bool found = t_exit * t_exit * d_sq <= r.max_range_sq_m2 && t * t * d_sq <= r.max_range_sq_m2;
+    depth_row_m[i] = found ? static_cast<float>(t) : 0.0f;
+    if (with_albedo) {
+      const double albedo = kWall ? wall_albedo(station_m, b_m)
+                                  : (r.z_pos ? roof_albedo(station_m, b_m) : floor_albedo(station_m, b_m));
+      albedo_row[i] = found ? static_cast<float>(albedo) : 0.0f;
+    }
+  }
+  return col;
+}
 
 void MineWorld::render_row(std::span<const RenderCell> frame, const ArcEnd& arc_end, std::size_t cell_index,
                            const Eigen::Vector3d& origin_world_m, const Eigen::Vector3d& d_row_world,
@@ -32,125 +162,65 @@ void MineWorld::render_row(std::span<const RenderCell> frame, const ArcEnd& arc_
   const MineGeometry& g = geometry_;
   const MineCell& cell = cells_[cell_index];
   const RenderCell& rc = frame[cell_index];
-  const Eigen::Vector3d o = rc.o_local;
-  const bool with_albedo = !albedo_row.empty();
-  const double max_range_sq_m2 = max_range_m * max_range_m;
+  const Eigen::Vector3d& o = rc.o_local;
   const double hw = cell.half_width_m;
-  // Distances from the camera to the walls, floor and roof, and to the supports' opening, either way.
-  const double gy_pos = hw - o.y(), gy_neg = hw + o.y();
-  const double gz_pos = g.height_m - o.z(), gz_neg = o.z();
-  const double gx_pos = cell.station_end_m - cell.station_begin_m - o.x(), gx_neg = o.x();
-  const bool supports = cell.support_count > 0;
   const double inner_hw = hw - g.support_depth_m, inner_top = g.height_m - g.support_depth_m;
-  const double giy_pos = inner_hw - o.y(), giy_neg = inner_hw + o.y(), giz = inner_top - o.z();
-  const double inv_spacing = 1.0 / g.support_spacing_m;
-  const double spacing = g.support_spacing_m, half_thickness = 0.5 * g.support_thickness_m;
-  const double last_support = static_cast<double>(cell.support_count - 1);
+  RowSetup r;
+  r.d0 = rc.d_row_local;
+  r.dc = rc.d_column_local;
+  r.o = o;
+  r.supports = cell.support_count > 0;
+  r.inner_hw_m = inner_hw;
+  r.inner_top_m = inner_top;
+  r.g_inner_z = inner_top - o.z();
+  r.first_support_x_m = cell.first_support_x_m;
+  r.spacing_m = g.support_spacing_m;
+  r.inv_spacing = 1.0 / g.support_spacing_m;
+  r.half_thickness_m = 0.5 * g.support_thickness_m;
+  r.last_support = static_cast<double>(cell.support_count - 1);
   // Support indices along the cell lie in [-2, support_count + 1]: shifted by more, they stay positive.
-  const double index_shift = static_cast<double>(cell.support_count) + 8.0;
-  const double lattice_per_m = relief_lattice_per_m_;
-  const double min_incidence_sq = kMinIncidenceCosine * kMinIncidenceCosine;
+  r.index_shift = static_cast<double>(cell.support_count) + 8.0;
+  r.station_begin_m = cell.station_begin_m;
+  r.lattice_per_m = relief_lattice_per_m_;
+  r.max_range_sq_m2 = max_range_m * max_range_m;
+  const bool with_albedo = !albedo_row.empty();
 
   TraceHit hit;
   const auto width = static_cast<int>(depth_row_m.size());
-  for (int col = 0; col < width; ++col) {
+  // Each component is linear in the column, so it changes sign at most once along the row.
+  const int flips[3] = {sign_change(r.d0.x(), r.dc.x(), 0, width), sign_change(r.d0.y(), r.dc.y(), 0, width),
+                        sign_change(r.d0.z(), r.dc.z(), 0, width)};
+  int col = 0;
+  while (col < width) {
     const auto column = static_cast<double>(col);
-    const auto finish_elsewhere = [&] {
-      const bool found =
-          trace_pixel(frame, arc_end, cell_index, origin_world_m, d_row_world, d_column_world, column, max_range_m, hit);
-      depth_row_m[static_cast<std::size_t>(col)] = found ? static_cast<float>(hit.t) : 0.0f;
-      if (with_albedo) albedo_row[static_cast<std::size_t>(col)] = found ? static_cast<float>(albedo(hit)) : 0.0f;
-    };
-    const Eigen::Vector3d d = rc.d_row_local + column * rc.d_column_local;
-    const double ax = std::abs(d.x()), ay = std::abs(d.y()), az = std::abs(d.z());
-    const double gy = d.y() > 0.0 ? gy_pos : gy_neg, gz = d.z() > 0.0 ? gz_pos : gz_neg;
-    const double gx = d.x() > 0.0 ? gx_pos : gx_neg;
-    // exit_box's order: the wall unless the floor or roof is strictly nearer (t = g / a).
-    const bool wall = !(gz * ay < gy * az);
-    const double g_w = wall ? gy : gz, a_w = wall ? ay : az;
-    if (a_w == 0.0 || gx * a_w < g_w * ax) {
-      finish_elsewhere();
+    const Eigen::Vector3d d = r.d0 + column * r.dc;
+    r.x_pos = d.x() > 0.0;
+    r.y_pos = d.y() > 0.0;
+    r.z_pos = d.z() > 0.0;
+    r.gy = hw - (r.y_pos ? o.y() : -o.y());
+    r.gz = r.z_pos ? g.height_m - o.z() : o.z();
+    r.gx = r.x_pos ? cell.station_end_m - cell.station_begin_m - o.x() : o.x();
+    r.g_inner_y = inner_hw - (r.y_pos ? o.y() : -o.y());
+    r.end_col = width;
+    for (const int flip : flips) r.end_col = flip > col ? std::min(r.end_col, flip) : r.end_col;
+    const bool wall = !(r.gz * std::abs(d.y()) < r.gy * std::abs(d.z()));
+    if (wall) {
+      r.amplitude_m = g.wall_relief_m;
+      r.b_offset_m = r.y_pos ? 0.0 : 20.0;  // the left wall faces +y
+    } else {
+      r.amplitude_m = r.z_pos ? g.wall_relief_m : g.floor_relief_m;
+      r.b_offset_m = r.z_pos ? 60.0 : 40.0;
+    }
+    const int end = wall ? render_run<true>(r, col, depth_row_m, albedo_row) : render_run<false>(r, col, depth_row_m, albedo_row);
+    if (end > col) {
+      col = end;
       continue;
     }
-    const double inv_a = 1.0 / a_w;
-    const double t_exit = g_w * inv_a;
-    const double d_sq = d.squaredNorm();
-    const double x_exit = o.x() + t_exit * d.x();
-    if (supports) {
-      // Where the ray leaves the supports' opening, on the exit's axis; near a corner, where it may
-      // leave by the other axis, trace_pixel decides.
-      double t_inner = t_exit;
-      bool corner = false;
-      if (wall) {
-        t_inner = (d.y() > 0.0 ? giy_pos : giy_neg) * inv_a;
-        corner = d.z() > 0.0 && o.z() + t_inner * d.z() >= inner_top;
-      } else if (d.z() > 0.0) {
-        t_inner = giz * inv_a;
-        corner = std::abs(o.y() + t_inner * d.y()) >= inner_hw;
-      } else {
-        // The floor is met inside the opening unless the ray reaches the legs first.
-        corner = std::abs(o.y() + t_exit * d.y()) >= inner_hw;
-      }
-      if (corner) {
-        finish_elsewhere();
-        continue;
-      }
-      if (t_inner < t_exit) {
-        // support_hit's test on the stretch [t_inner, t_exit]: a support at the stretch's start (its
-        // inner face), else the next support's near side if the stretch reaches it.
-        const double rel = o.x() + t_inner * d.x() - cell.first_support_x_m;
-        const double nearest = std::clamp(floor_shifted(rel * inv_spacing + 0.5, index_shift), 0.0, last_support);
-        double t_support = -1.0, index = nearest;
-        if (std::abs(rel - nearest * spacing) <= half_thickness) {
-          t_support = t_inner;
-        } else if (d.x() != 0.0) {
-          const bool forward = d.x() > 0.0;
-          index = forward ? std::max(0.0, floor_shifted((rel + half_thickness) * inv_spacing, index_shift) + 1.0)
-                          : std::min(last_support, ceil_shifted((rel - half_thickness) * inv_spacing, index_shift) - 1.0);
-          const double face_x_m = cell.first_support_x_m + index * spacing + (forward ? -half_thickness : half_thickness);
-          if (index >= 0.0 && index <= last_support && (forward ? face_x_m <= x_exit : face_x_m >= x_exit)) {
-            t_support = (face_x_m - o.x()) / d.x();
-          }
-        }
-        if (t_support >= 0.0) {
-          const bool found = t_support * t_support * d_sq <= max_range_sq_m2;
-          depth_row_m[static_cast<std::size_t>(col)] = found ? static_cast<float>(t_support) : 0.0f;
-          if (with_albedo) {
-            hit.surface = Surface::support;
-            hit.support_index = static_cast<int>(index);
-            hit.a_m = cell.station_begin_m + (o.x() + t_support * d.x());
-            hit.b_m = (o.y() + t_support * d.y()) + (o.z() + t_support * d.z());
-            albedo_row[static_cast<std::size_t>(col)] = found ? static_cast<float>(albedo(hit)) : 0.0f;
-          }
-          continue;
-        }
-      }
-    }
-    const double station_m = cell.station_begin_m + x_exit;
-    double b_m, amplitude_m = g.wall_relief_m;
-    if (wall) {
-      b_m = o.z() + t_exit * d.z() + (d.y() > 0.0 ? 0.0 : 20.0);  // the left wall faces +y
-    } else {
-      b_m = o.y() + t_exit * d.y() + (d.z() > 0.0 ? 60.0 : 40.0);
-      if (d.z() < 0.0) amplitude_m = g.floor_relief_m;
-    }
-    double t = t_exit;
-    if (amplitude_m != 0.0) {
-      // The plane's outward normal is the axis, so its cosine with d is a_w / |d|.
-      const double relief_m = amplitude_m * relief_.value(station_m * lattice_per_m, b_m * lattice_per_m);
-      double per_incidence = inv_a;
-      if (a_w * a_w < min_incidence_sq * d_sq) [[unlikely]] per_incidence = 1.0 / (kMinIncidenceCosine * std::sqrt(d_sq));
-      t += relief_m * per_incidence;
-    }
-    // trace() drops a hit whose nominal plane or relief-displaced surface is out of range.
-    const bool found = t_exit * t_exit * d_sq <= max_range_sq_m2 && t * t * d_sq <= max_range_sq_m2;
-    depth_row_m[static_cast<std::size_t>(col)] = found ? static_cast<float>(t) : 0.0f;
-    if (with_albedo) {
-      hit.surface = wall ? Surface::wall : (d.z() > 0.0 ? Surface::roof : Surface::floor);
-      hit.a_m = station_m;
-      hit.b_m = b_m;
-      albedo_row[static_cast<std::size_t>(col)] = found ? static_cast<float>(albedo(hit)) : 0.0f;
-    }
+    const bool found =
+        trace_pixel(frame, arc_end, cell_index, origin_world_m, d_row_world, d_column_world, column, max_range_m, hit);
+    depth_row_m[static_cast<std::size_t>(col)] = found ? static_cast<float>(hit.t) : 0.0f;
+    if (with_albedo) albedo_row[static_cast<std::size_t>(col)] = found ? static_cast<float>(albedo(hit)) : 0.0f;
+    ++col;
   }
 }
 

@@ -314,26 +314,18 @@ bool MineWorld::trace(std::size_t cell_index, const Eigen::Vector3d& o_world, co
 }
 
 double MineWorld::albedo(const TraceHit& hit) const {
-  const double a = hit.a_m, b = hit.b_m;
-  double value = 0.0;
   switch (hit.surface) {
     case Surface::wall:
     case Surface::end_face:
-      // Coal in bands along the seam (noise stretched along the roadway) with fine speckle.
-      value = 0.14 + 0.07 * texture_.value(a * 0.8, b * 6.0) + 0.05 * texture_.value(a * 6.0 + 100.0, b * 6.0 + 100.0);
-      break;
-    case Surface::roof:  // rock-dusted roof
-      value = 0.32 + 0.10 * texture_.value(a * 3.0 + 50.0, b * 3.0);
-      break;
+      return wall_albedo(hit.a_m, hit.b_m);
+    case Surface::roof:
+      return roof_albedo(hit.a_m, hit.b_m);
     case Surface::floor:
-      value = 0.22 + 0.08 * texture_.value(a * 2.0 + 150.0, b * 2.0);
-      break;
-    case Surface::support:  // painted steel, one shade per support set, with wear
-      value = 0.50 + 0.15 * texture_.value(static_cast<double>(hit.support_index) * 3.7 + 0.5, 200.5) +
-              0.05 * texture_.value(a * 8.0 + 300.0, b * 8.0);
+      return floor_albedo(hit.a_m, hit.b_m);
+    case Surface::support:
       break;
   }
-  return std::clamp(value, 0.0, 1.0);
+  return support_albedo_from_shade(support_shade(static_cast<double>(hit.support_index)), hit.a_m, hit.b_m);
 }
 
 Eigen::Vector3d MineWorld::normal_world(const TraceHit& hit) const {

@@ -7,6 +7,8 @@
 #include "look_at.hpp"
 #include "strata/core/alloc_guard.hpp"
 #include "strata/core/random.hpp"
+#include "strata/sim/flights/roadway_flight.hpp"
+#include "strata/sim/sensor_mount.hpp"
 #include "strata/sim/world/mine_world.hpp"
 
 namespace strata::sim::world {
@@ -79,6 +81,29 @@ TEST(MineRender, DepthEqualsRaycastThroughTheArcAndTheChamber) {
   expect_render_matches_raycast(*mine, testing::look_level(p, mine->centreline_heading_rad(150.0) + 0.3));
   p = mine->centreline_point(mine->geometry().chamber_station_m) + Eigen::Vector3d(1.0, 2.0, 1.0);
   expect_render_matches_raycast(*mine, testing::look_level(p, -2.0));
+}
+
+// The benchmark's flight (tests/sim/scene/bench_scene.cpp): 2 m above the floor at 1 m/s from face A
+// to face B, the depth camera looking forward 10 cm ahead of the body, the D435i's render range. Poses
+// every 1/24 of the flight cover both straight roadways among their supports, the arc, the chamber and
+// the approach to face B, with the vehicle's tilt in the corners; at each, 2000 sampled pixels of the
+// row-by-row renderer must agree with a ray traced through the cells (depth to 1e-5 relative, albedo
+// to 1e-6, the same misses).
+TEST(MineRender, DepthEqualsRaycastAlongTheWholeFlight) {
+  auto mine = std::move(MineWorld::create({}, 1)).value();
+  auto flight = roadway_flight(mine->centreline_waypoints(), 2.0, 1.0);
+  ASSERT_TRUE(flight.ok());
+  SensorMount mount;
+  Eigen::Matrix3d R_body_optical;
+  R_body_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  mount.q_body_sensor = Eigen::Quaterniond(R_body_optical);
+  mount.p_body_sensor_m = {0.1, 0.0, 0.0};
+  constexpr int kPoses = 24;
+  for (int k = 0; k < kPoses; ++k) {
+    const double t_s = (k + 0.5) * flight.value().duration_s() / kPoses;
+    SCOPED_TRACE(t_s);
+    expect_render_matches_raycast(*mine, T_world_sensor(flight.value(), mount, t_s), 15.2, 1000);
+  }
 }
 
 TEST(MineRender, SameSeedSameImageAndNoAllocation) {

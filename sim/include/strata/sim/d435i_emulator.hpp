@@ -184,7 +184,6 @@ class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::Usb
     core::Timestamp next{};
   };
   std::uint32_t counter_at(core::Timestamp t) const;
-  double depth_noise(double sigma_m);
   void emit(int index, core::Timestamp t, hal::soft::HidReportSink& sink);
 
   D435iEmulatorConfig config_;
@@ -218,8 +217,6 @@ class D435iEmulator final : public hal::soft::HidEmulator, public hal::soft::Usb
   std::vector<float> truth_depth_m_, truth_albedo_;
   std::vector<float> normal_table_;
   core::Rng depth_rng_;
-  std::uint64_t noise_bits_ = 0;
-  int noise_draws_left_ = 0;
   core::Timestamp last_frame_time_{};
   bool clear_depth_halt(std::uint16_t endpoint);  // false: not an endpoint of this device
   void run_hwm(std::span<const std::uint8_t> cmd);

@@ -11,8 +11,9 @@
 // Ray casting walks the sequence of cells (straight, arc, chamber), each intersected analytically in its
 // own frame (planes; the arc's walls are vertical cylinders); supports are found by arithmetic on the
 // station, and relief by one noise lookup at the nominal hit. render_depth finds the camera's cell once
-// per frame; from a straight or chamber cell it draws rows with the exit planes chosen by comparisons
-// and one division per pixel, and leaves the rest (arc cells, corners, other cells) to per-pixel traces.
+// per frame; from a straight or chamber cell it draws each row in runs of one exit plane (walls, or
+// floor or roof) with one division per pixel, and leaves the rest (arc cells, corners, other cells) to
+// per-pixel traces. Relief and texture lookups read a padded table of doubles (the same values).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -148,14 +149,38 @@ class MineWorld final : public World {
                   const Eigen::Vector3d& origin_world_m,
                   const Eigen::Vector3d& d_row_world, const Eigen::Vector3d& d_column_world, double max_range_m,
                   std::span<float> depth_row_m, std::span<float> albedo_row) const;
+  // Albedo of each kind of surface at surface coordinates (a, b), for albedo() and render_row.
+  double wall_albedo(double a_m, double b_m) const {
+    // Coal in bands along the seam (noise stretched along the roadway) with fine speckle.
+    return clamp_unit(0.14 + 0.07 * texture_.value(a_m * 0.8, b_m * 6.0) +
+                      0.05 * texture_.value(a_m * 6.0 + 100.0, b_m * 6.0 + 100.0));
+  }
+  double roof_albedo(double a_m, double b_m) const {  // rock-dusted roof
+    return clamp_unit(0.32 + 0.10 * texture_.value(a_m * 3.0 + 50.0, b_m * 3.0));
+  }
+  double floor_albedo(double a_m, double b_m) const {
+    return clamp_unit(0.22 + 0.08 * texture_.value(a_m * 2.0 + 150.0, b_m * 2.0));
+  }
+  // Painted steel, one shade per support set (support_shade), with wear.
+  double support_shade(double support_index) const { return texture_.value(support_index * 3.7 + 0.5, 200.5); }
+  double support_albedo_from_shade(double shade, double a_m, double b_m) const {
+    return clamp_unit(0.50 + 0.15 * shade + 0.05 * texture_.value(a_m * 8.0 + 300.0, b_m * 8.0));
+  }
+  static double clamp_unit(double v) { return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v); }
   double albedo(const TraceHit& hit) const;
+  // render_row's per-row constants, and its inner loop over a run of pixels that meet the cell's walls
+  // (kWall) or its floor or roof with the signs of the ray's components unchanged (mine_render_row.cpp).
+  struct RowSetup;
+  template <bool kWall>
+  int render_run(const RowSetup& row, int col, std::span<float> depth_row_m, std::span<float> albedo_row) const;
   Eigen::Vector3d normal_world(const TraceHit& hit) const;
 
   MineGeometry geometry_;
   double relief_lattice_per_m_;  // 1 / relief_cell_m
   std::vector<MineCell> cells_;
-  ValueNoise2d relief_;
-  ValueNoise2d texture_;
+  ValueNoise2d relief_;               // its derivatives tilt the normals
+  PaddedValueNoise2d relief_values_;  // the same values, quicker
+  PaddedValueNoise2d texture_;
 };
 
 }  // namespace strata::sim::world

@@ -38,8 +38,37 @@ class ValueNoise2d {
   }
 
  private:
+  friend class PaddedValueNoise2d;
   static constexpr double kOffset = 32768.0;
   std::vector<float> lattice_;  // float: the table (256 KB) stays in a core's L2 cache
+};
+
+// The same noise (value() gives the same bits) from a table of doubles with the first row and column
+// repeated after the last: no wrap of the upper neighbours and no float conversions per lookup, for
+// renderers that sample it on every pixel. 516 KB.
+class PaddedValueNoise2d {
+ public:
+  static constexpr int kSize = ValueNoise2d::kSize;
+  static constexpr std::size_t kStride = kSize + 1;  // the table's row length
+  static constexpr double kOffset = ValueNoise2d::kOffset;
+  explicit PaddedValueNoise2d(const ValueNoise2d& noise);
+
+  // For vectorised lookups that repeat value()'s arithmetic lane by lane.
+  const double* table() const { return table_.data(); }
+
+  double value(double a, double b) const {
+    const double pa = a + kOffset, pb = b + kOffset;
+    const auto ia = static_cast<std::int64_t>(pa), ib = static_cast<std::int64_t>(pb);
+    const double fa = pa - static_cast<double>(ia), fb = pb - static_cast<double>(ib);
+    const double* v = table_.data() + static_cast<std::size_t>(ib & (kSize - 1)) * kStride +
+                      static_cast<std::size_t>(ia & (kSize - 1));
+    const double v00 = v[0], v10 = v[1], v01 = v[kStride], v11 = v[kStride + 1];
+    const double bottom = v00 + (v10 - v00) * fa, top = v01 + (v11 - v01) * fa;
+    return bottom + (top - bottom) * fb;
+  }
+
+ private:
+  std::vector<double> table_;
 };
 
 }  // namespace strata::sim::world
