@@ -213,7 +213,7 @@ core::InitStatus read_mapping(const ConfigReader& r, const YAML::Node& node, con
   if (!node) return core::Ok{};
   if (!node.IsMap()) return r.error(node, "", "expected a mapping with at least 'dir' (e.g. mapping: {dir: map, depth: depth0})");
   STRATA_CHECK(r.only_keys(node, {"dir", "resolution_m", "budget_mib", "pose", "lidar", "depth", "camera", "ground_height_m",
-                                  "prefetch_radius_m", "flush_period_s", "export"}));
+                                  "depth_height_above_camera_m", "prefetch_radius_m", "flush_period_s", "export"}));
   STRATA_TRY(dir, r.string_or(node, "dir", ""));
   if (dir.empty()) return r.error(node, "dir", "missing (the map directory, relative to output_dir or absolute)");
   const std::filesystem::path d(dir);
@@ -253,6 +253,8 @@ core::InitStatus read_mapping(const ConfigReader& r, const YAML::Node& node, con
     STRATA_TRY(ground, r.number_or(node, "ground_height_m", 0.0, -1000.0, 9000.0));
     out.ground_height_m = ground;
   }
+  STRATA_TRY(above, r.number_or(node, "depth_height_above_camera_m", 0.0, -10.0, 1000.0));
+  out.depth_height_above_camera_m = above;
   STRATA_TRY(prefetch, r.number_or(node, "prefetch_radius_m", 0.0, 0.0, 5000.0));
   STRATA_TRY(flush, r.number_or(node, "flush_period_s", 5.0, 0.1, 3600.0));
   out.prefetch_radius_m = prefetch;

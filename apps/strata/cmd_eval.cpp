@@ -1,5 +1,6 @@
 // strata eval ate|rpe: trajectory accuracy of a TUM-format estimate against a reference
-// (docs/evaluation.md). Exit code 0 on success, 1 when a file or the evaluation fails, 2 on usage errors.
+// (docs/evaluation.md); strata eval map: a map's accuracy against its simulated world (cmd_eval_map.cpp).
+// Exit code 0 on success, 1 when a file or the evaluation fails, 2 on usage errors.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,7 @@ int usage(FILE* out) {
   std::fputs(
       "usage: strata eval ate|rpe --est FILE --ref FILE [--align se3|sim3|none] [--max-dt S] [--offset S]\n"
       "                           [--delta N --delta-unit s|m] [--json]\n"
+      "       strata eval map MAPDIR --world field|mine|room [--seed N] [--json FILE]   (see strata eval map --help)\n"
       "Compares an estimated trajectory with a reference, both in TUM format (timestamp tx ty tz qx qy qz qw).\n"
       "  ate           absolute trajectory error after alignment (default se3; --max-dt default 0.02 s)\n"
       "  rpe           relative pose error over pairs --delta apart (default 1 s; --max-dt default twice the\n"
@@ -221,6 +223,7 @@ int run_rpe(const Args& a, const ev::Trajectory& ref, const ev::Trajectory& est)
 
 int cmd_eval(int argc, char** argv) {
   if (argc < 1 || std::strcmp(argv[0], "--help") == 0) return usage(argc < 1 ? stderr : stdout);
+  if (std::strcmp(argv[0], "map") == 0) return cmd_eval_map(argc - 1, argv + 1);
   Args args;
   const std::string problem = parse_args(argc, argv, args);
   if (!problem.empty()) {

@@ -160,12 +160,15 @@ void TileMap::integrate_depth(const DepthImageView& image, const Eigen::Isometry
   const GridGeometry grid = config_.grid;
   const double inv_fx = 1.0 / image.fx, inv_fy = 1.0 / image.fy;
   const int stride = cfg.free_space_stride;
-  std::uint64_t invalid = 0, used = 0;
+  std::uint64_t invalid = 0, used = 0, overhead = 0;
+  const double overhead_z_m = t.z() + cfg.max_height_above_camera_m;
   CellRun run;
   auto flush = [&] {
     if (!run.active) return;
-    update_height(run.cell, static_cast<float>(run.sum_z_m / run.count),
-                  static_cast<float>(run.sum_variance_m2 / (static_cast<double>(run.count) * run.count)));
+    if (run.count > 0) {
+      update_height(run.cell, static_cast<float>(run.sum_z_m / run.count),
+                    static_cast<float>(run.sum_variance_m2 / (static_cast<double>(run.count) * run.count)));
+    }
     if (run.in_slice) add_occupancy(run.cell, occupancy_steps_.hit);
     run = CellRun{};
   };
@@ -184,16 +187,21 @@ void TileMap::integrate_depth(const DepthImageView& image, const Eigen::Isometry
       // Finite and within max_range_m * |ray| of the camera, which passed in_range: no check needed.
       const Eigen::Vector3d p = z * (row_base + u * du) + t;
       ++used;
+
       const CellIndex c = grid.cell_of(p.x(), p.y());
       if (!(run.active && c == run.cell)) {
         flush();
         run.cell = c;
         run.active = true;
       }
-      const double sigma = std::max(cfg.min_sigma_m, cfg.sigma_per_m2 * z * z);
-      ++run.count;
-      run.sum_z_m += p.z();
-      run.sum_variance_m2 += sigma * sigma;
+      if (p.z() > overhead_z_m) {
+        ++overhead;  // seen from below: no height, but an obstacle all the same
+      } else {
+        const double sigma = std::max(cfg.min_sigma_m, cfg.sigma_per_m2 * z * z);
+        ++run.count;
+        run.sum_z_m += p.z();
+        run.sum_variance_m2 += sigma * sigma;
+      }
       if (p.z() < cfg.slice_min_z_m || p.z() > cfg.slice_max_z_m) continue;
       run.in_slice = true;
       if (u % stride == 0 && v % stride == 0) trace_free(t.x(), t.y(), p.x(), p.y());
@@ -202,6 +210,7 @@ void TileMap::integrate_depth(const DepthImageView& image, const Eigen::Isometry
   }
   counters_.depth_points_invalid += invalid;
   counters_.depth_points_used += used;
+  counters_.depth_points_overhead += overhead;
 }
 
 TileMap::CellValue TileMap::at(double x_m, double y_m) const {

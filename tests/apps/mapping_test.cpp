@@ -1,7 +1,7 @@
 // The daemon's tiled map (config `mapping:`): the real drivers' samples, at the pose of their capture
 // time, into the tile map, flushed to its directory when the run ends and exported when configured.
 // In the room, the lidar and the depth camera at the true pose must put the walls where the room has
-// them, clear the floor around the vehicle and give the heights of the floor and the ceiling; over the field, the gimbal
+// them, clear the floor around the vehicle and give the floor's height (not the ceiling's, seen from below); over the field, the gimbal
 // camera's frames must drape onto the ground plane and export as a GeoTIFF. Nothing allocates after
 // start-up, the same seed gives byte-identical tiles, and a broken `mapping:` section is refused with
 // the key that is wrong.
@@ -90,7 +90,7 @@ TEST(Mapping, RoomHoverPutsTheWallsWhereTheRoomHasThemAndTheFloorAtItsHeight) {
   const sim::world::RoomWorld room(3);
   auto store = mapper::TileStore::open_existing(out / "map");
   ASSERT_TRUE(store.ok()) << store.error().message;
-  std::size_t occupied = 0, occupied_on_obstacles = 0, wall_cells = 0, floor_cells = 0, floor_good = 0, floor_seen = 0, free_near_vehicle = 0,
+  std::size_t occupied = 0, occupied_on_obstacles = 0, wall_cells = 0, floor_cells = 0, floor_good = 0, free_near_vehicle = 0,
               near_vehicle = 0;
   for_each_cell(*store.value(), [&](double x, double y, const mapper::Tile& t, std::size_t k) {
     const double wall_m = wall_distance_m(room, x, y);
@@ -108,11 +108,9 @@ TEST(Mapping, RoomHoverPutsTheWallsWhereTheRoomHasThemAndTheFloorAtItsHeight) {
     }
     if (t.elevation.count[k] > 0 && wall_m > 0.3 && !in_furniture(room, x, y, 0.2)) {
       ++floor_cells;
-      // The elevation layer is the top surface: the floor, or the ceiling where the camera saw it.
-      const double h = static_cast<double>(t.elevation.height_m[k]);
-      if (std::abs(h) < 0.1) ++floor_seen;
-      // Seen from 1.5 to 5 m away at grazing angles: the D435i's error is about 2 % of the range there.
-      if (std::abs(h) < 0.1 || std::abs(h - room.size_m().z()) < 0.1) ++floor_good;
+      // The top surface seen from above: the floor (the ceiling is above the camera). Seen from 1.5 to
+      // 5 m away at grazing angles, where the D435i's error is about 2 % of the range.
+      if (std::abs(static_cast<double>(t.elevation.height_m[k])) < 0.1) ++floor_good;
     }
   });
   EXPECT_GT(wall_cells, 200u) << "walls seen: about 10 m of wall at 5 cm cells";
@@ -120,10 +118,9 @@ TEST(Mapping, RoomHoverPutsTheWallsWhereTheRoomHasThemAndTheFloorAtItsHeight) {
       << occupied - occupied_on_obstacles << " of " << occupied << " occupied cells are in open space";
   EXPECT_GT(near_vehicle, 100u);
   EXPECT_EQ(free_near_vehicle, near_vehicle);
-  EXPECT_GT(floor_cells, 400u);
-  EXPECT_GT(floor_seen, 100u);
+  EXPECT_GT(floor_cells, 200u);
   EXPECT_GT(static_cast<double>(floor_good), 0.97 * static_cast<double>(floor_cells))
-      << floor_cells - floor_good << " of " << floor_cells << " open cells are more than 10 cm off the floor and the ceiling";
+      << floor_cells - floor_good << " of " << floor_cells << " open cells are more than 10 cm off the floor";
 }
 
 TEST(Mapping, SameSeedGivesByteIdenticalTiles) {

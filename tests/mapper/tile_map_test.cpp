@@ -139,6 +139,30 @@ TEST(TileMap, ADepthFrameBuildsTheGroundAndTheBoxWithObstacles) {
   EXPECT_GT(box.log_odds_milli, 0);
 }
 
+// The same scene seen from below (a camera at z = 0 looking up at a ceiling 5 m up, with a box hanging
+// to 3 m): with max_height_above_camera_m = 0 nothing gives a height, the box is an obstacle all the same.
+TEST(TileMap, DepthPointsAboveTheCameraGiveNoHeightButMarkObstacles) {
+  const auto dir = fresh_dir("overhead");
+  auto store = TileStore::open(dir, GridGeometry{kRes});
+  ASSERT_TRUE(store.ok());
+  TileMapConfig config;
+  config.grid = GridGeometry{kRes};
+  config.pool.byte_budget = 18 * sizeof(Tile);
+  config.depth.max_height_above_camera_m = 0.0;
+  auto map = TileMap::create(config, *store.value());
+  ASSERT_TRUE(map.ok());
+  map.value()->prefetch_around(0.0, 0.0, 10.0);
+  map.value()->pool().service_io(1000);
+  map.value()->pool().poll();
+  const NadirScene scene;
+  map.value()->integrate_depth(scene.view(), Eigen::Isometry3d::Identity(), core::Timestamp{5});
+  EXPECT_EQ(map.value()->counters().depth_points_overhead, 64u * 48u - 2u);
+  EXPECT_EQ(map.value()->at(-1.5, 1.0).height_count, 0);
+  const auto box = map.value()->at(0.05, 0.05);
+  EXPECT_EQ(box.height_count, 0);
+  EXPECT_GT(box.log_odds_milli, 0);  // the box's underside at 3 m is in the flight slice
+}
+
 // Flies a straight line east from x = 0, scanning a wall on each side (y = -2 and 2 m), with the I/O
 // side serviced as its task would be. The rays are allocated once, so flying allocates nothing.
 struct Corridor {

@@ -151,6 +151,7 @@ core::InitResult<std::unique_ptr<MappingTask>> MappingTask::create(const Mapping
   map_config.grid = grid;
   map_config.pool.byte_budget = config.budget_mib << 20;
   map_config.ortho.ground_height_m = config.ground_height_m;
+  map_config.depth.max_height_above_camera_m = config.depth_height_above_camera_m;
   STRATA_TRY(map, mapper::TileMap::create(map_config, *impl->store));
   impl->map = std::move(map);
   impl->io = std::make_unique<mapper::TileIoTask>(impl->map->pool(), kTileIoPerStep);

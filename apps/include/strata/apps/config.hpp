@@ -90,6 +90,9 @@ struct MappingConfig {
   // Where the DSM has no height the orthophoto drapes onto the plane at this world height (NaN: only
   // onto the DSM). A flat-ground survey without a surface model.
   double ground_height_m = std::numeric_limits<double>::quiet_NaN();
+  // Depth points higher than the camera by more than this give no height (a ceiling or a roof is not
+  // the surface seen from above); they still mark obstacles.
+  double depth_height_above_camera_m = 0.0;
   double prefetch_radius_m = 0.0;  // 0: from the sensors (the camera's footprint, the depth/lidar range)
   double flush_period_s = 5.0;     // dirty tiles go to disk at least this often (what a power cut can lose)
   MapExportConfig exports;

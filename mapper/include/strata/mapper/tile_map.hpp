@@ -33,6 +33,10 @@ struct DepthIntegrationConfig {
   double slice_min_z_m = 0.5;
   double slice_max_z_m = 3.0;
   int free_space_stride = 8;
+  // A DSM is the top surface, seen from above: points higher than the camera by more than this are
+  // surfaces seen from below or the side (a ceiling, a mine's roof, a canopy) and give no height (they
+  // still count for occupancy). Infinite: every point is a height sample.
+  double max_height_above_camera_m = std::numeric_limits<double>::infinity();
 };
 
 // Orthorectification of gimbal frames onto the DSM (OpenREALM's most-nadir rule, with feathering):
@@ -99,6 +103,7 @@ struct TileMapCounters {
   std::uint64_t depth_frames = 0;
   std::uint64_t depth_points_used = 0;       // valid pixels (consecutive ones in one cell fuse as one)
   std::uint64_t depth_points_invalid = 0;   // 0 or out of [min, max] range
+  std::uint64_t depth_points_overhead = 0;  // above max_height_above_camera_m: occupancy only
   std::uint64_t samples_outside_map = 0;    // non-finite pose or point
   std::uint64_t cell_updates = 0;
   std::uint64_t cell_updates_deferred = 0;  // tile not in memory yet
