@@ -349,8 +349,12 @@ core::InitResult<RunSummary> Daemon::run(const std::atomic<bool>& stop_requested
     const double aligned_at_s = n.aligned ? (n.aligned_at.ns - d.run_start_ns) * 1e-9 : 0.0;
     summary.navigation = NavigationSummary{true,          n.aligned,     aligned_at_s,     n.imu_samples,    n.imu_rejected,
                                            n.fixes,       n.fixes_unusable, n.fixes_fused, n.fixes_rejected, n.fixes_gated,
-                                           n.input_drops, n.poses};
+                                           n.input_drops, n.poses,   n.gyro_calibrated, n.gyro_still_s};
     if (!n.aligned) summary.warnings.push_back("navigation: never aligned (the vehicle did not fly steadily faster than align_speed_m_s)");
+    if (n.aligned && !n.gyro_calibrated) {
+      summary.warnings.push_back("navigation: started in the air (no 3 s at rest before moving): the gyroscope offset was "
+                                 "learnt in flight, and the heading wanders on straight lines until the first turns");
+    }
   }
   if (d.mapping) summary.mapping = d.finish_mapping(summary.warnings);
   // The summary records the devices as they ran; then they are put in a safe state.

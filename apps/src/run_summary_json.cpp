@@ -78,7 +78,8 @@ core::InitStatus write_run_summary(const DaemonConfig& config, const rtos_sim::E
       << ", \"imu_samples\": " << n.imu_samples << ", \"imu_rejected\": " << n.imu_rejected << ", \"fixes\": " << n.fixes
       << ", \"fixes_unusable\": " << n.fixes_unusable << ", \"fixes_fused\": " << n.fixes_fused
       << ", \"fixes_rejected\": " << n.fixes_rejected << ", \"fixes_gated\": " << n.fixes_gated
-      << ", \"input_drops\": " << n.input_drops << ", \"poses\": " << n.poses << "}";
+      << ", \"input_drops\": " << n.input_drops << ", \"poses\": " << n.poses
+      << ", \"gyro_calibrated\": " << (n.gyro_calibrated ? "true" : "false") << ", \"gyro_still_s\": " << n.gyro_still_s << "}";
   }
   const MappingSummary& m = summary.mapping;
   if (m.enabled) {

@@ -1,6 +1,7 @@
 #include "strata/apps/devices/bmi055_device.hpp"
 
 #include <atomic>
+#include <numbers>
 
 #include "strata/apps/device_io.hpp"
 #include "strata/apps/mount_config.hpp"
@@ -8,6 +9,7 @@
 #include "strata/apps/sim_scenario.hpp"
 #include "strata/apps/record_messages.hpp"
 #include "strata/apps/recorder.hpp"
+#include "strata/core/random.hpp"
 #include "strata/drivers/bmi055/driver.hpp"
 #include "strata/hal/linux/gpio.hpp"
 #include "strata/hal/linux/i2c.hpp"
@@ -234,6 +236,13 @@ core::InitResult<std::unique_ptr<DeviceRuntime>> make_bmi055_device(const Device
     emulator_config.seed = context.seed;
     emulator_config.power_on = context.clock->now();
     if (context.scenario) {
+      // A real part's turn-on zero-rate offset, seeded within the datasheet's +-1 deg/s per axis: what
+      // the navigation's rest calibration is there for.
+      core::Rng rng(context.seed ^ 0x6B1A5ULL);
+      constexpr double kMaxGyroOffset_rad_s = 1.0 * std::numbers::pi / 180.0;
+      for (int axis = 0; axis < 3; ++axis) {
+        emulator_config.errors.gyro_bias_radps[static_cast<std::size_t>(axis)] = rng.uniform(-kMaxGyroOffset_rad_s, kMaxGyroOffset_rad_s);
+      }
       sim::Bmi055Motion& motion = emulator_config.motion;
       motion.trajectory = &context.scenario->trajectory();
       motion.q_body_sensor = mount.q_body_sensor;

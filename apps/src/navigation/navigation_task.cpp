@@ -9,6 +9,7 @@
 #include "strata/estimator/filters/dense_ekf.hpp"
 #include "strata/estimator/filters/measurement.hpp"
 #include "strata/estimator/fusion/delayed_fusion.hpp"
+#include "strata/estimator/ins/gyro_rest_calibration.hpp"
 
 namespace strata::apps {
 
@@ -30,13 +31,41 @@ constexpr std::int64_t kWeek_ms = 604'800'000;
 constexpr double kEpochTimingSigma_s = 0.005;
 constexpr std::int64_t kNavPvtFrameBytes = 100;  // 6 header, 92 payload, 2 checksum
 
-// Starting uncertainty after alignment: roll and pitch (3°) from a half-second level, heading (10°)
-// from the GNSS course, which a nose-first flight follows but for its crab in wind; the BMI055's
-// datasheet offsets (±1 °/s, ±70 mg) as one sigma.
-est::VehicleMatrix initial_covariance(double p_sigma_h, double p_sigma_v, double v_sigma) {
+// A fix this slow is a vehicle at rest, whose gyroscope offset can be measured (GyroRestCalibration).
+constexpr double kRestSpeed_m_s = 0.3;
+constexpr double kDeg = 3.14159265358979 / 180.0;
+
+// What the filter starts from besides the fix: heading, gyroscope and accelerometer offset sigmas.
+struct StartSigmas {
+  double heading_rad, gyro_rad_s, accel_m_s2;
+};
+// Air start (no rest seen): the BMI055's datasheet offsets (±1 °/s zero-rate as 0.02 rad/s, ±70 mg
+// zero-g) as one sigma. With the z offset unknown to 1 °/s the first turns are far from linear for
+// the filter, and a 3° heading sigma then let it become overconfident and gate its fixes, so heading
+// starts at 10°.
+constexpr StartSigmas kAirStart{10.0 * kDeg, 0.02, 0.7};
+// Ground start: the gyroscope's offset measured at rest (its sigma is the measurement's), the
+// heading from the GNSS course, which a nose-first flight follows but for a crab in wind (3°), and
+// the accelerometer taken as calibrated the way autopilots require before flight, to EKF2's
+// starting 0.2 m/s² (EKF2_ABIAS_INIT). A horizontal accelerometer offset looks like a heading error
+// in a turn (both turn the specific force): left at ±70 mg it makes the first turns trade one for
+// the other.
+constexpr StartSigmas kGroundStart{3.0 * kDeg, 0.0, 0.2};
+
+// Starting uncertainty after alignment: roll and pitch (3°) from a half-second level.
+est::VehicleMatrix initial_covariance(double p_sigma_h, double p_sigma_v, double v_sigma, const StartSigmas& start) {
   est::VehicleVector sigma;
-  sigma << p_sigma_h, p_sigma_h, p_sigma_v, v_sigma, v_sigma, v_sigma, 0.05, 0.05, 0.17, 0.02, 0.02, 0.02, 0.7, 0.7, 0.7;
+  sigma << p_sigma_h, p_sigma_h, p_sigma_v, v_sigma, v_sigma, v_sigma, 0.05, 0.05, start.heading_rad, start.gyro_rad_s,
+      start.gyro_rad_s, start.gyro_rad_s, start.accel_m_s2, start.accel_m_s2, start.accel_m_s2;
   return sigma.cwiseProduct(sigma).asDiagonal();
+}
+
+est::GyroRestCalibrationConfig rest_calibration_config() {
+  est::GyroRestCalibrationConfig c;
+  c.sample_rate_hz = kImuRate_hz;
+  c.window_samples = static_cast<int>(kImuRate_hz);  // one-second windows
+  c.min_windows = 3;
+  return c;
 }
 
 void bump(std::atomic<std::uint64_t>& c, std::uint64_t n = 1) {
@@ -50,6 +79,9 @@ struct NavigationTask::Impl {
   core::SpscQueue<InertialSample, 2048> inertial;  // 0.5 s of both halves at 2 kHz
   core::SpscQueue<drivers::gnss::GnssFix, 32> fixes;
   ImuCombiner combiner{kDecimation};
+  // Before take-off: the gyroscope's offset while the vehicle stands still.
+  est::GyroRestCalibration gyro_rest{rest_calibration_config()};
+  bool moved = false;  // a fix said the vehicle moves: the rest before take-off is over
   std::unique_ptr<Fusion> fusion;
   std::optional<est::geo::LocalGeodeticFrame> frame;
   est::Quat q_body_imu = est::Quat::Identity();
@@ -76,6 +108,8 @@ struct NavigationTask::Impl {
   // Status, read by other threads.
   std::atomic<bool> aligned{false};
   std::atomic<std::int64_t> aligned_at_ns{0};
+  std::atomic<bool> gyro_calibrated{false};
+  std::atomic<double> gyro_still_s{0.0};
   std::atomic<std::uint64_t> imu_samples{0}, imu_rejected{0}, fixes_seen{0}, fixes_unusable{0}, fixes_fused{0},
       fixes_rejected{0}, fixes_gated{0}, input_drops{0}, poses{0};
 
@@ -174,7 +208,10 @@ void NavigationTask::Impl::on_imu(const est::ImuSample& s) {
   level_sum += f_body;
   last_imu = s;
   have_imu = true;
-  if (!aligned.load(std::memory_order_relaxed)) return;
+  if (!aligned.load(std::memory_order_relaxed)) {
+    if (!moved) gyro_rest.add(s);
+    return;
+  }
   if (fusion->add_imu(s)) {
     bump(imu_samples);
   } else {
@@ -208,6 +245,10 @@ void NavigationTask::Impl::on_fix(const drivers::gnss::GnssFix& fix) {
     return;
   }
   const est::Vec3 v_enu(p.velocity_east_mps, p.velocity_north_mps, -p.velocity_down_mps);
+  if (!moved && v_enu.norm() > kRestSpeed_m_s) {
+    moved = true;
+    gyro_rest.interrupt();
+  }
   const core::Timestamp epoch = epoch_on_host(fix);
   if (!aligned.load(std::memory_order_relaxed)) {
     if (!align(epoch, fix, antenna.value(), v_enu)) {
@@ -252,14 +293,24 @@ bool NavigationTask::Impl::align(core::Timestamp epoch, const drivers::gnss::Gns
                     Eigen::AngleAxisd(roll, est::Vec3::UnitX()))
                        .normalized();
   x.v_world_body_m_s = v_enu;
+  // The offset measured at rest, when there was a rest (a ground start).
+  const bool calibrated = gyro_rest.calibrated();
+  StartSigmas start = kAirStart;
+  if (calibrated) {
+    x.gyro_bias_rad_s = q_body_imu * gyro_rest.offset().rate_rad_s;
+    start = kGroundStart;
+    start.gyro_rad_s = gyro_rest.offset().sigma_rad_s;
+  }
   // The fix is older than the latest IMU sample: carried forward at its velocity.
   x.p_world_body_m = antenna_enu - x.q_world_body * antenna_body_m + v_enu * (last_imu.t - epoch).to_seconds();
   const drivers::gnss::NavPvt& p = fix.pvt;
   const est::VehicleMatrix P0 = initial_covariance(std::max(p.horizontal_accuracy_m, 0.5), std::max(p.vertical_accuracy_m, 0.5),
-                                                   std::max(p.speed_accuracy_mps, 0.2));
+                                                   std::max(p.speed_accuracy_mps, 0.2), start);
   if (!fusion->initialize(x, P0).ok()) return false;
   aligned.store(true, std::memory_order_relaxed);
   aligned_at_ns.store(x.t.ns, std::memory_order_relaxed);
+  gyro_calibrated.store(calibrated, std::memory_order_relaxed);
+  gyro_still_s.store(calibrated ? gyro_rest.offset().still_s : 0.0, std::memory_order_relaxed);
   next_pose = x.t;
   return true;
 }
@@ -285,6 +336,8 @@ NavigationStatus NavigationTask::status() const {
   s.fixes_gated = m.fixes_gated.load(std::memory_order_relaxed);
   s.input_drops = m.input_drops.load(std::memory_order_relaxed);
   s.poses = m.poses.load(std::memory_order_relaxed);
+  s.gyro_calibrated = m.gyro_calibrated.load(std::memory_order_relaxed);
+  s.gyro_still_s = m.gyro_still_s.load(std::memory_order_relaxed);
   return s;
 }
 

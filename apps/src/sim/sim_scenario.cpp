@@ -1,5 +1,6 @@
 #include "strata/apps/sim_scenario.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 #include "strata/sim/flights/hover_and_turn.hpp"
@@ -28,23 +29,31 @@ std::unique_ptr<sim::Trajectory> owned(T trajectory) {
   return std::make_unique<T>(std::move(trajectory));
 }
 
-// A trajectory moved by a constant offset: the survey planner centres its lines on the origin, the
-// field spans [0, size] from it. Derivatives and attitude are unchanged.
+// A trajectory moved by a constant offset and started after a rest: the survey planner centres its
+// lines on the origin, the field spans [0, size] from it; and a survey vehicle stands on the ground
+// before take-off, where the navigation measures its gyroscope's offset. Derivatives and attitude are
+// unchanged (the flight starts from rest, so the rest is its first point held).
 class ShiftedTrajectory final : public sim::Trajectory {
  public:
-  ShiftedTrajectory(std::unique_ptr<sim::Trajectory> inner, const Eigen::Vector3d& offset_m)
-      : inner_(std::move(inner)), offset_m_(offset_m) {}
+  ShiftedTrajectory(std::unique_ptr<sim::Trajectory> inner, const Eigen::Vector3d& offset_m, double rest_s)
+      : inner_(std::move(inner)), offset_m_(offset_m), rest_s_(rest_s) {}
   sim::TrajectoryPoint at(double t_s) const override {
-    sim::TrajectoryPoint p = inner_->at(t_s);
+    sim::TrajectoryPoint p = inner_->at(std::max(0.0, t_s - rest_s_));
+    p.t_s = t_s;
     p.p_world_body_m += offset_m_;
     return p;
   }
-  double duration_s() const override { return inner_->duration_s(); }
+  double duration_s() const override { return rest_s_ + inner_->duration_s(); }
 
  private:
   std::unique_ptr<sim::Trajectory> inner_;
   Eigen::Vector3d offset_m_;
+  double rest_s_;
 };
+
+// On the ground before a survey's take-off: the navigation needs 3 s at rest to measure the
+// gyroscope's offset (estimator/ins/gyro_rest_calibration.hpp); ten is a pilot's pre-flight check.
+constexpr double kSurveyRest_s = 10.0;
 
 }  // namespace
 
@@ -100,7 +109,7 @@ core::InitResult<std::unique_ptr<SimScenario>> SimScenario::create(const Scenari
       plan.height_m = height;
       STRATA_TRY(survey, sim::lawnmower_survey(plan));
       s->trajectory_ = std::make_unique<ShiftedTrajectory>(owned(std::move(survey.trajectory)),
-                                                           Eigen::Vector3d(centre.x(), centre.y(), ground_m));
+                                                           Eigen::Vector3d(centre.x(), centre.y(), ground_m), kSurveyRest_s);
     }
     hover.centre_world_m = Eigen::Vector3d(centre.x(), centre.y(), ground_m + 30.0);
     s->world_ = std::move(field);

@@ -35,6 +35,8 @@ struct NavigationSummary {
   std::uint64_t imu_samples = 0, imu_rejected = 0;
   std::uint64_t fixes = 0, fixes_unusable = 0, fixes_fused = 0, fixes_rejected = 0, fixes_gated = 0;
   std::uint64_t input_drops = 0, poses = 0;
+  bool gyro_calibrated = false;  // the gyroscope offset was measured at rest before the alignment
+  double gyro_still_s = 0.0;
 };
 
 // `mapping:` - what the mapper took and made, and the exports at shutdown.

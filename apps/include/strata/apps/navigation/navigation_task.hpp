@@ -10,6 +10,11 @@
 // lower envelope of (arrival - epoch) (core/clock_domain.hpp), after the transmission time at the
 // receiver's baud is taken off, so the fix is fused at its epoch: at 16 m/s every 10 ms is 16 cm.
 //
+// Gyroscope offset: until a fix shows the vehicle moving, the IMU's samples measure the gyroscope's
+// turn-on offset whenever it stands still (estimator/ins/gyro_rest_calibration.hpp); the alignment
+// starts the filter from it. Without that rest the filter starts from the datasheet's ±1 °/s and a
+// wider heading sigma, and learns the offset in the turns, its heading wandering on the lines before.
+//
 // Alignment: roll and pitch come from the mean specific force over the last half second and heading
 // from the GNSS course, once the vehicle moves faster than align_speed_m_s at a steady velocity (a
 // survey or roadway flight flies nose first; a hover does not align, and reports so). Position and
@@ -53,6 +58,8 @@ struct NavigationStatus {
   std::uint64_t fixes_gated = 0;     // outside the chi-square gate when their time came
   std::uint64_t input_drops = 0;     // a hand-over queue was full
   std::uint64_t poses = 0;           // published
+  bool gyro_calibrated = false;      // the gyroscope offset was measured at rest before the alignment
+  double gyro_still_s = 0.0;         // over this long a rest
 };
 
 class NavigationTask final : public core::Task {
