@@ -270,11 +270,6 @@ core::Status D435iEmulator::render_scene_frame(core::Timestamp t, std::span<std:
   const double corner_y = std::max(k.cy_px, static_cast<double>(h) - k.cy_px) / k.fy_px;
   const double max_range_m = sc.max_depth_m * std::sqrt(1.0 + corner_x * corner_x + corner_y * corner_y);
   last_frame_time_ = t;
-  if (const core::Status status = sc.scene.world->render_depth(T_world_depth(t), k, max_range_m,
-                                                                {truth_depth_m_, truth_albedo_});
-      !status.ok()) {
-    return status;
-  }
   const double f_b = k.fx_px * std::abs(config_.optics.baseline_mm) * 1e-3;
   // The rules in float, as the image is.
   DepthErrorRules rules;
@@ -285,7 +280,30 @@ core::Status D435iEmulator::render_scene_frame(core::Timestamp t, std::span<std:
   rules.band_f_b_px_m = sc.left_band ? static_cast<float>(f_b) : 0.0f;
   rules.sigma_per_z2 = static_cast<float>(sc.subpixel_rms_px / f_b);
   rules.counts_per_m = static_cast<float>(1e6 / static_cast<double>(config_.depth_units_um));
-  apply_depth_errors(rules, truth_depth_m_, truth_albedo_, w, h, normal_table_, depth_rng_, z16_out.data());
+  // In bands of rows, each rendered and then given its errors while it is still in the cache (a row's
+  // errors need the row below: the band's last row waits for the next band). A band is the frame's
+  // intrinsics with the principal point moved up; pixel rays are (c - cx, r - cy), the same numbers.
+  const Eigen::Isometry3d T_world_camera = T_world_depth(t);
+  constexpr std::size_t kBandRows = 16;
+  std::size_t errors_done = 0;
+  for (std::size_t band = 0; band < h; band += kBandRows) {
+    const std::size_t rows = std::min(kBandRows, h - band);
+    world::PinholeIntrinsics band_k = k;
+    band_k.height_px = static_cast<int>(rows);
+    band_k.cy_px = k.cy_px - static_cast<double>(band);
+    const std::span<float> depth = std::span<float>(truth_depth_m_).subspan(band * w, rows * w);
+    const std::span<float> albedo = std::span<float>(truth_albedo_).subspan(band * w, rows * w);
+    // The error model only compares the albedo with its dark limit, up to max_depth_m.
+    if (const core::Status status = sc.scene.world->render_depth(
+            T_world_camera, band_k, max_range_m, {depth, albedo, sc.dark_albedo_per_m2, sc.max_depth_m});
+        !status.ok()) {
+      return status;
+    }
+    const std::size_t ready = band + rows == h ? h : band + rows - 1;
+    apply_depth_errors(rules, truth_depth_m_, truth_albedo_, w, h, errors_done, ready, normal_table_, depth_rng_,
+                       z16_out.data());
+    errors_done = ready;
+  }
   return core::Status::success();
 }
 

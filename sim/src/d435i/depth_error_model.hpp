@@ -19,11 +19,13 @@ struct DepthErrorRules {
   float counts_per_m = 1000.0f;
 };
 
-// Writes width · height little-endian Z16 counts to out (0 = invalid). Every pixel takes a deviate from
-// normal_table (its size a power of two) by 16 bits of the generator's draws, one draw per four pixels
-// of a row, valid or not, so the sequence depends on the image size alone.
+// Writes the little-endian Z16 counts (0 = invalid) of rows [row_begin, row_end) of a width · height
+// frame to out (the whole frame's buffer); the rows next to the range must be rendered already. Every
+// pixel takes a deviate from normal_table (its size a power of two) by 16 bits of the generator's draws,
+// one draw per four pixels of a row, valid or not, so the sequence depends on the image size alone, and
+// consecutive ranges draw as the whole frame at once.
 void apply_depth_errors(const DepthErrorRules& rules, std::span<const float> depth_m, std::span<const float> albedo,
-                        std::size_t width, std::size_t height, std::span<const float> normal_table, core::Rng& rng,
-                        std::uint8_t* out);
+                        std::size_t width, std::size_t height, std::size_t row_begin, std::size_t row_end,
+                        std::span<const float> normal_table, core::Rng& rng, std::uint8_t* out);
 
 }  // namespace strata::sim

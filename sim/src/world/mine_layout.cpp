@@ -56,6 +56,11 @@ MineWorld::MineWorld(const MineGeometry& geometry, std::uint64_t seed)
       relief_values_(relief_),
       texture_(ValueNoise2d(seed ^ 0x5DEECE66DULL)) {
   build_cells();
+  int supports = 1;
+  for (const MineCell& cell : cells_) supports = std::max(supports, cell.support_count);
+  for (int i = 0; i < supports; ++i) {
+    support_shades_.push_back(static_cast<float>(support_shade(static_cast<double>(i))));
+  }
 }
 
 void MineWorld::build_cells() {

@@ -32,12 +32,14 @@ core::Status MineWorld::render_depth(const Eigen::Isometry3d& T_world_camera, co
     for (float& v : out.albedo) v = 0.0f;
     return core::Status::success();
   }
-  // Pixel (c, r) looks along d = d_origin + c d_column + r d_row, whose optical z is 1, so the trace's
+  // Pixel (c, r) looks along d = d_centre_row + c d_column + (r - cy) d_row, whose optical z is 1, so the trace's
   // parameter is the depth itself.
   const Eigen::Matrix3d R_world_camera = T_world_camera.rotation();
   const Eigen::Vector3d d_column = R_world_camera.col(0) / intrinsics.fx_px;
   const Eigen::Vector3d d_row = R_world_camera.col(1) / intrinsics.fy_px;
-  const Eigen::Vector3d d_origin = R_world_camera.col(2) - intrinsics.cx_px * d_column - intrinsics.cy_px * d_row;
+  // Rows from the principal point ((r - cy) exactly): a band of rows rendered with cy moved up by its
+  // first row gets the same rays, the same bits, as in the whole image.
+  const Eigen::Vector3d d_centre_row = R_world_camera.col(2) - intrinsics.cx_px * d_column;
 
   // The mine has five cells; a larger layout would leave the extra cells to trace().
   std::array<RenderCell, 8> frame_cells;
@@ -60,13 +62,14 @@ core::Status MineWorld::render_depth(const Eigen::Isometry3d& T_world_camera, co
   const auto width = static_cast<std::size_t>(intrinsics.width_px);
   TraceHit hit;
   for (int row = 0; row < intrinsics.height_px; ++row) {
-    const Eigen::Vector3d d_row_start = d_origin + static_cast<double>(row) * d_row;
+    const Eigen::Vector3d d_row_start = d_centre_row + (static_cast<double>(row) - intrinsics.cy_px) * d_row;
     for (std::size_t i = 0; i < cell_count; ++i) frame_cells[i].d_row_local = direction_to_local(cells_[i], d_row_start);
     const std::size_t begin = static_cast<std::size_t>(row) * width;
     const std::span<float> depth_row_m = out.depth_m.subspan(begin, width);
     const std::span<float> albedo_row = with_albedo ? out.albedo.subspan(begin, width) : std::span<float>();
     if (by_rows) {
-      render_row(frame, arc_end, *cell, origin_world_m, d_row_start, d_column, max_range_m, depth_row_m, albedo_row);
+      render_row(frame, arc_end, *cell, origin_world_m, d_row_start, d_column, max_range_m, out, depth_row_m,
+                 albedo_row);
       continue;
     }
     for (std::size_t col = 0; col < width; ++col) {

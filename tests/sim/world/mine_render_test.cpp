@@ -44,7 +44,11 @@ void expect_render_matches_raycast(const MineWorld& mine, const Eigen::Isometry3
     ++hits;
     const double depth_m = hit->range_m / ray_camera.norm();
     EXPECT_NEAR(static_cast<double>(images.depth_m[index]), depth_m, 1e-5 * depth_m + 1e-6) << col << "," << row;
-    EXPECT_NEAR(static_cast<double>(images.albedo[index]), hit->albedo, 1e-6) << col << "," << row;
+    // The renderer looks textures up at float coordinates relative to the camera: about 1e-5 lattice
+    // cells at 15 m (90 cells out at 6 per metre), times a slope of at most 2 per cell and layer weights
+    // of 0.12 in all, bounds the error near 1e-5 (1.3e-6 seen over the tests' samples). The depth keeps
+    // its tolerance (float rays from double, 6e-6 m seen; the camera reports millimetres).
+    EXPECT_NEAR(static_cast<double>(images.albedo[index]), hit->albedo, 1e-5) << col << "," << row;
   }
   EXPECT_GT(hits, min_hits);
 }
@@ -88,7 +92,7 @@ TEST(MineRender, DepthEqualsRaycastThroughTheArcAndTheChamber) {
 // every 1/24 of the flight cover both straight roadways among their supports, the arc, the chamber and
 // the approach to face B, with the vehicle's tilt in the corners; at each, 2000 sampled pixels of the
 // row-by-row renderer must agree with a ray traced through the cells (depth to 1e-5 relative, albedo
-// to 1e-6, the same misses).
+// to 1e-5, the same misses).
 TEST(MineRender, DepthEqualsRaycastAlongTheWholeFlight) {
   auto mine = std::move(MineWorld::create({}, 1)).value();
   auto flight = roadway_flight(mine->centreline_waypoints(), 2.0, 1.0);
@@ -104,6 +108,63 @@ TEST(MineRender, DepthEqualsRaycastAlongTheWholeFlight) {
     SCOPED_TRACE(t_s);
     expect_render_matches_raycast(*mine, T_world_sensor(flight.value(), mount, t_s), 15.2, 1000);
   }
+}
+
+// Poses along the benchmark's flight (as above), for the tests below.
+std::vector<Eigen::Isometry3d> flight_poses(const MineWorld& mine, int count) {
+  const auto flight = roadway_flight(mine.centreline_waypoints(), 2.0, 1.0);
+  SensorMount mount;
+  Eigen::Matrix3d R_body_optical;
+  R_body_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  mount.q_body_sensor = Eigen::Quaterniond(R_body_optical);
+  mount.p_body_sensor_m = {0.1, 0.0, 0.0};
+  std::vector<Eigen::Isometry3d> poses;
+  for (int k = 0; k < count; ++k) {
+    poses.push_back(T_world_sensor(flight.value(), mount, (k + 0.5) * flight.value().duration_s() / count));
+  }
+  return poses;
+}
+
+// The eight-lane kernel (AVX2, where the processor has it) and the four-lane one draw the same bits.
+TEST(MineRender, KernelWidthsGiveTheSameImage) {
+  auto mine = std::move(MineWorld::create({}, 1)).value();
+  const PinholeIntrinsics k;
+  Images widest(k), four(k);
+  for (const Eigen::Isometry3d& T : flight_poses(*mine, 12)) {
+    mine->set_render_lanes(MineWorld::RenderLanes::widest);
+    ASSERT_TRUE(mine->render_depth(T, k, 15.2, widest.view()).ok());
+    mine->set_render_lanes(MineWorld::RenderLanes::four);
+    ASSERT_TRUE(mine->render_depth(T, k, 15.2, four.view()).ok());
+    EXPECT_EQ(widest.depth_m, four.depth_m);
+    EXPECT_EQ(widest.albedo, four.albedo);
+  }
+}
+
+// With the D435i's dark limit the renderer may skip albedo it knows is bright enough: the depth is the
+// same bits and every pixel up to the limit's depth passes or fails the dark test as with the albedo.
+TEST(MineRender, ADarkLimitKeepsTheDepthAndTheDarkPixels) {
+  auto mine = std::move(MineWorld::create({}, 1)).value();
+  const PinholeIntrinsics k;
+  Images full(k), limited(k);
+  const float dark_per_m2 = 0.0015f, max_depth_m = 10.0f;
+  int skipped = 0, dark = 0;
+  for (const Eigen::Isometry3d& T : flight_poses(*mine, 12)) {
+    ASSERT_TRUE(mine->render_depth(T, k, 15.2, full.view()).ok());
+    const DepthImageView view{limited.depth_m, limited.albedo, static_cast<double>(dark_per_m2),
+                              static_cast<double>(max_depth_m)};
+    ASSERT_TRUE(mine->render_depth(T, k, 15.2, view).ok());
+    ASSERT_EQ(full.depth_m, limited.depth_m);
+    for (std::size_t i = 0; i < full.depth_m.size(); ++i) {
+      const float z = full.depth_m[i];
+      if (!(z > 0.0f && z <= max_depth_m)) continue;
+      const bool full_dark = full.albedo[i] < dark_per_m2 * z * z;
+      ASSERT_EQ(full_dark, limited.albedo[i] < dark_per_m2 * z * z) << i;
+      skipped += limited.albedo[i] != full.albedo[i];
+      dark += full_dark;
+    }
+  }
+  EXPECT_GT(skipped, 100000);  // the point of the limit
+  EXPECT_GT(dark, 100);        // and the test has dark pixels to keep
 }
 
 TEST(MineRender, SameSeedSameImageAndNoAllocation) {

@@ -25,6 +25,9 @@
 #include "strata/sim/world/world.hpp"
 
 namespace strata::sim::world {
+namespace render_kernel {
+struct RunConstants;
+}
 
 struct MineGeometry {
   double length_m = 200.0;  // along the centreline, face A to face B
@@ -71,6 +74,11 @@ class MineWorld final : public World {
   std::optional<double> ground_height_m(double x_m, double y_m) const override;
   core::Status render_depth(const Eigen::Isometry3d& T_world_camera, const PinholeIntrinsics& intrinsics,
                             double max_range_m, DepthImageView out) const override;
+
+  // The width of render_depth's float kernel: the widest this processor runs (eight lanes with AVX2 on
+  // x86-64) or the portable four. The images are the same bits either way (the tests compare them).
+  enum class RenderLanes : std::uint8_t { widest, four };
+  void set_render_lanes(RenderLanes lanes) { render_lanes_ = lanes; }
 
   const MineGeometry& geometry() const { return geometry_; }
   std::span<const MineCell> cells() const { return cells_; }
@@ -148,31 +156,52 @@ class MineWorld final : public World {
   void render_row(std::span<const RenderCell> frame, const ArcEnd& arc_end, std::size_t cell,
                   const Eigen::Vector3d& origin_world_m,
                   const Eigen::Vector3d& d_row_world, const Eigen::Vector3d& d_column_world, double max_range_m,
-                  std::span<float> depth_row_m, std::span<float> albedo_row) const;
-  // Albedo of each kind of surface at surface coordinates (a, b), for albedo() and render_row.
-  double wall_albedo(double a_m, double b_m) const {
-    // Coal in bands along the seam (noise stretched along the roadway) with fine speckle.
-    return clamp_unit(0.14 + 0.07 * texture_.value(a_m * 0.8, b_m * 6.0) +
-                      0.05 * texture_.value(a_m * 6.0 + 100.0, b_m * 6.0 + 100.0));
-  }
-  double roof_albedo(double a_m, double b_m) const {  // rock-dusted roof
-    return clamp_unit(0.32 + 0.10 * texture_.value(a_m * 3.0 + 50.0, b_m * 3.0));
-  }
-  double floor_albedo(double a_m, double b_m) const {
-    return clamp_unit(0.22 + 0.08 * texture_.value(a_m * 2.0 + 150.0, b_m * 2.0));
-  }
+                  const DepthImageView& image, std::span<float> depth_row_m, std::span<float> albedo_row) const;
+  // Albedo of each kind of surface at surface coordinates (a, b), for albedo() and render_row: a base
+  // plus weighted texture layers, each the noise at (a scale_a + add_a, b scale_b + add_b).
+  struct TextureLayer {
+    double weight, scale_a, add_a, scale_b, add_b;
+  };
+  // Coal in bands along the seam (noise stretched along the roadway) with fine speckle.
+  static constexpr double kWallAlbedo = 0.14;
+  static constexpr TextureLayer kWallLayers[2] = {{0.07, 0.8, 0.0, 6.0, 0.0}, {0.05, 6.0, 100.0, 6.0, 100.0}};
+  static constexpr double kRoofAlbedo = 0.32;  // rock-dusted roof
+  static constexpr TextureLayer kRoofLayer = {0.10, 3.0, 50.0, 3.0, 0.0};
+  static constexpr double kFloorAlbedo = 0.22;
+  static constexpr TextureLayer kFloorLayer = {0.08, 2.0, 150.0, 2.0, 0.0};
   // Painted steel, one shade per support set (support_shade), with wear.
+  static constexpr double kSupportAlbedo = 0.50, kSupportShadeWeight = 0.15;
+  static constexpr TextureLayer kSupportLayer = {0.05, 8.0, 300.0, 8.0, 0.0};
+  double layer(const TextureLayer& l, double a_m, double b_m) const {
+    return l.weight * texture_.value(a_m * l.scale_a + l.add_a, b_m * l.scale_b + l.add_b);
+  }
+  double wall_albedo(double a_m, double b_m) const {
+    return clamp_unit(kWallAlbedo + layer(kWallLayers[0], a_m, b_m) + layer(kWallLayers[1], a_m, b_m));
+  }
+  double roof_albedo(double a_m, double b_m) const { return clamp_unit(kRoofAlbedo + layer(kRoofLayer, a_m, b_m)); }
+  double floor_albedo(double a_m, double b_m) const { return clamp_unit(kFloorAlbedo + layer(kFloorLayer, a_m, b_m)); }
   double support_shade(double support_index) const { return texture_.value(support_index * 3.7 + 0.5, 200.5); }
   double support_albedo_from_shade(double shade, double a_m, double b_m) const {
-    return clamp_unit(0.50 + 0.15 * shade + 0.05 * texture_.value(a_m * 8.0 + 300.0, b_m * 8.0));
+    return clamp_unit(kSupportAlbedo + kSupportShadeWeight * shade + layer(kSupportLayer, a_m, b_m));
   }
   static double clamp_unit(double v) { return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v); }
   double albedo(const TraceHit& hit) const;
   // render_row's per-row constants, and its inner loop over a run of pixels that meet the cell's walls
   // (kWall) or its floor or roof with the signs of the ray's components unchanged (mine_render_row.cpp).
+  // render_run hands blocks of pixels to a float kernel (mine_render_kernel.hpp) and redoes in double,
+  // by render_pixel, the pixels whose decisions float could get wrong.
   struct RowSetup;
+  struct ShadeCache {
+    double index = -1.0, shade = 0.0;
+  };
   template <bool kWall>
+  render_kernel::RunConstants run_constants(const RowSetup& row, bool with_albedo) const;
+  template <bool kWall, int kLanes>
   int render_run(const RowSetup& row, int col, std::span<float> depth_row_m, std::span<float> albedo_row) const;
+  // One pixel of a run in double; false where the run ends before it.
+  template <bool kWall>
+  bool render_pixel(const RowSetup& row, int col, ShadeCache& shade, std::span<float> depth_row_m,
+                    std::span<float> albedo_row) const;
   Eigen::Vector3d normal_world(const TraceHit& hit) const;
 
   MineGeometry geometry_;
@@ -181,6 +210,8 @@ class MineWorld final : public World {
   ValueNoise2d relief_;               // its derivatives tilt the normals
   PaddedValueNoise2d relief_values_;  // the same values, quicker
   PaddedValueNoise2d texture_;
+  std::vector<float> support_shades_;  // support_shade of each index, for the float kernel
+  RenderLanes render_lanes_ = RenderLanes::widest;
 };
 
 }  // namespace strata::sim::world

@@ -45,7 +45,8 @@ class ValueNoise2d {
 
 // The same noise (value() gives the same bits) from a table of doubles with the first row and column
 // repeated after the last: no wrap of the upper neighbours and no float conversions per lookup, for
-// renderers that sample it on every pixel. 516 KB.
+// renderers that sample it on every pixel. 516 KB; and, for float vector lookups (one load per lane),
+// each cell's four corners (v00, v10, v01, v11) as floats, 1 MB.
 class PaddedValueNoise2d {
  public:
   static constexpr int kSize = ValueNoise2d::kSize;
@@ -55,6 +56,8 @@ class PaddedValueNoise2d {
 
   // For vectorised lookups that repeat value()'s arithmetic lane by lane.
   const double* table() const { return table_.data(); }
+  // Corners of cell (x, y) at corners() + 4 (y kSize + x).
+  const float* corners() const { return corners_.data(); }
 
   double value(double a, double b) const {
     const double pa = a + kOffset, pb = b + kOffset;
@@ -69,6 +72,7 @@ class PaddedValueNoise2d {
 
  private:
   std::vector<double> table_;
+  std::vector<float> corners_;
 };
 
 }  // namespace strata::sim::world

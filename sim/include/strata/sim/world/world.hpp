@@ -5,6 +5,7 @@
 // raycast and render_depth allocate nothing and give the same bits for the same seed and input.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <optional>
 #include <span>
 
@@ -34,9 +35,16 @@ struct PinholeIntrinsics {
 
 // Row-major images of width·height values. depth_m is along the optical axis (z), 0 where nothing is
 // hit within range (as a depth camera reports no data); albedo may be empty (not rendered).
+// A caller that only compares the albedo with a dark limit, dark_albedo_per_m2 · depth² (the D435i
+// error model), and ignores it deeper than albedo_max_depth_m may say so: a renderer may then write 1
+// instead of the albedo where it knows the surface is at least that bright, or where the pixel is deeper
+// than albedo_max_depth_m, so that the comparison comes out as with the albedo. The defaults ask for
+// the albedo everywhere; a renderer may always write it.
 struct DepthImageView {
   std::span<float> depth_m;
   std::span<float> albedo;
+  double dark_albedo_per_m2 = 0.0;
+  double albedo_max_depth_m = std::numeric_limits<double>::infinity();
 };
 
 class World {
