@@ -20,6 +20,7 @@ namespace {
 
 using testing::fresh_dir;
 using testing::parse_or_fail;
+using testing::run_daemon;
 
 std::string room_yaml(const std::filesystem::path& out, double seconds) {
   return "backend: sim\noutput_dir: " + out.string() + "\nrun: {duration_s: " + std::to_string(seconds) +
@@ -28,16 +29,6 @@ std::string room_yaml(const std::filesystem::path& out, double seconds) {
          "devices:\n"
          "  - {name: lidar0, kind: rplidar, model: a2m8, mode: standard}\n"
          "  - {name: depth0, kind: d435i, width: 424, height: 240, fps: 15}\n";
-}
-
-RunSummary run_daemon(const DaemonConfig& config) {
-  auto daemon = Daemon::create(config);
-  EXPECT_TRUE(daemon.ok()) << (daemon.ok() ? "" : daemon.error().message);
-  if (!daemon.ok()) return {};
-  std::atomic<bool> stop{false};
-  auto summary = daemon.value()->run(stop);
-  EXPECT_TRUE(summary.ok()) << (summary.ok() ? "" : summary.error().message);
-  return summary.ok() ? summary.value() : RunSummary{};
 }
 
 // Every cell of every stored tile, with its centre.
