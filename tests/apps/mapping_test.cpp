@@ -163,6 +163,27 @@ TEST(Mapping, FieldSurveyFramesDrapeOntoTheGroundAndExport) {
   EXPECT_NE(json.find("\"exported\": true"), std::string::npos);
 }
 
+// At the navigation's pose in a hover, which never aligns: every sample is counted as without a pose,
+// none fills the hand-over pools, and the summary says why nothing was mapped.
+TEST(Mapping, WithoutAPoseEverySampleIsCountedAndTheRunSaysWhy) {
+  const auto out = fresh_dir("mapping_no_pose");
+  const std::string yaml =
+      "backend: sim\noutput_dir: " + out.string() + "\nrun: {duration_s: 5, seed: 3}\nhealth: {period_ms: 1000, print: false}\n"
+      "sim: {world: room}\nnavigation: {imu: imu0, gnss: gnss0}\n"
+      "mapping: {dir: map, resolution_m: 0.05, budget_mib: 16, lidar: lidar0}\n"
+      "devices:\n  - {name: imu0, kind: bmi055}\n  - {name: gnss0, kind: gnss}\n  - {name: lidar0, kind: rplidar}\n";
+  const RunSummary s = run_daemon(parse_or_fail(yaml));
+  EXPECT_FALSE(s.navigation.aligned);
+  EXPECT_EQ(s.mapping.poses, 0u);
+  EXPECT_EQ(s.mapping.scans, 0u);
+  EXPECT_GT(s.mapping.no_pose, 40u);  // about ten revolutions a second
+  EXPECT_EQ(s.mapping.input_drops, 0u);
+  EXPECT_TRUE(s.mapping.flushed);
+  bool said = false;
+  for (const std::string& w : s.warnings) said = said || w.find("mapping: no pose ever came") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(Mapping, ABrokenMappingSectionIsRefusedWithItsKey) {
   const auto out = fresh_dir("mapping_bad");
   const std::string head = "backend: sim\noutput_dir: " + out.string() + "\nsim: {world: room}\n";

@@ -261,7 +261,8 @@ bool MappingTask::Impl::pose_for(core::Timestamp t, core::Timestamp now, Eigen::
   switch (history.at(t, T_world_body)) {
     case PoseLookup::ok: return true;
     case PoseLookup::not_yet:
-      if (now - t > kPoseWait) {
+      // No pose yet at all (the navigation has not aligned): waiting would only fill the frame pools.
+      if (history.empty() || now - t > kPoseWait) {
         ++s.no_pose;
         drop = true;
       }

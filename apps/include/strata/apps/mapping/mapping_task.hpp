@@ -6,8 +6,8 @@
 //  - a lidar revolution: each return de-skewed at its own time, traced into occupancy;
 //  - a depth frame: into elevation and occupancy (mapper/tile_map.hpp);
 //  - a gimbal frame: orthorectified onto the DSM (or the configured ground plane).
-// A sample waits for its pose for at most kPoseWait (the source stalled, or never aligned) and is then
-// dropped and counted. The working set follows the vehicle (prefetch); dirty tiles go to the store at
+// A sample waits for its pose for at most kPoseWait (the source stalled) and is then dropped and
+// counted; before the first pose (the navigation not aligned yet) it is dropped and counted at once. The working set follows the vehicle (prefetch); dirty tiles go to the store at
 // least every flush_period_s through the tile I/O task, and all of them at finish().
 // Everything after start-up is fixed-size: queues, pools, the pose history, the tile pool.
 #include <memory>
