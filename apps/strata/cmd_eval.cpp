@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "strata/apps/run_summary_json.hpp"
 #include "strata/estimator/eval/ate.hpp"
 #include "strata/estimator/eval/rpe.hpp"
 #include "strata/estimator/eval/tum_trajectory.hpp"
@@ -42,23 +43,6 @@ bool parse_number(const char* text, double& out) {
   char* end = nullptr;
   out = std::strtod(text, &end);
   return end != text && *end == '\0' && std::isfinite(out);
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 void print_stats_text(const char* name, const ev::ErrorStats& s, double unit_scale, const char* unit) {
@@ -158,7 +142,7 @@ int run_ate(const Args& a, const ev::Trajectory& ref, const ev::Trajectory& est)
         "{\"metric\": \"ate\", \"est\": %s, \"est_poses\": %zu, \"ref\": %s, \"ref_poses\": %zu, \"alignment\": \"%s\", "
         "\"max_dt_s\": %.9g, \"offset_s\": %.9g, \"matched\": %zu, \"scale\": %.9g, \"rotation_deg\": %.9g, "
         "\"translation\": [%.9g, %.9g, %.9g], \"translation_error_m\": %s}\n",
-        json_string(a.est_path).c_str(), est.size(), json_string(a.ref_path).c_str(), ref.size(),
+        apps::json_quote(a.est_path).c_str(), est.size(), apps::json_quote(a.ref_path).c_str(), ref.size(),
         ev::to_string(a.alignment), options.max_difference.to_seconds(), a.offset_s, r.matched, r.T_ref_est.scale,
         rotation_deg, t.x(), t.y(), t.z(), stats_json(r.translation_m, 1.0).c_str());
     return 0;
@@ -205,7 +189,7 @@ int run_rpe(const Args& a, const ev::Trajectory& ref, const ev::Trajectory& est)
         "{\"metric\": \"rpe\", \"est\": %s, \"est_poses\": %zu, \"ref\": %s, \"ref_poses\": %zu, \"delta\": %.9g, "
         "\"delta_unit\": \"%s\", \"max_dt_s\": %.9g, \"offset_s\": %.9g, \"scale\": %.9g, \"pairs\": %zu, "
         "\"translation_error_m\": %s, \"rotation_error_deg\": %s}\n",
-        json_string(a.est_path).c_str(), est.size(), json_string(a.ref_path).c_str(), ref.size(), options.delta,
+        apps::json_quote(a.est_path).c_str(), est.size(), apps::json_quote(a.ref_path).c_str(), ref.size(), options.delta,
         unit, r.max_difference_used.to_seconds(), a.offset_s, options.scale, r.pairs,
         stats_json(r.translation_m, 1.0).c_str(), stats_json(r.rotation_rad, to_deg).c_str());
     return 0;

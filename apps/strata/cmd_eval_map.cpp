@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "strata/apps/run_summary_json.hpp"
 #include "strata/apps/map_evaluation.hpp"
 #include "strata/apps/sim_scenario.hpp"
 
@@ -86,23 +87,6 @@ std::string parse_args(int argc, char** argv, Args& a) {
   return {};
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string stats_json(const apps::ErrorStats& s) {
   char text[200];
   std::snprintf(text, sizeof text, "{\"count\": %zu, \"mean_m\": %.6f, \"rmse_m\": %.6f, \"p95_abs_m\": %.6f, \"max_abs_m\": %.6f}",
@@ -112,7 +96,7 @@ std::string stats_json(const apps::ErrorStats& s) {
 
 std::string to_json(const Args& a, const apps::MapEvaluation& e) {
   char buf[512];
-  std::string j = "{\"map\": " + json_string(a.map_dir) + ", \"world\": " + json_string(a.world);
+  std::string j = "{\"map\": " + apps::json_quote(a.map_dir) + ", \"world\": " + apps::json_quote(a.world);
   std::snprintf(buf, sizeof buf, ", \"seed\": %" PRIu64 ", \"resolution_m\": %.6f, \"frames_identity\": %s", a.seed, e.resolution_m,
                 e.frames_identity ? "true" : "false");
   j += buf;
@@ -144,11 +128,11 @@ std::string to_json(const Args& a, const apps::MapEvaluation& e) {
                     p.found_x_m, p.found_y_m, p.dx_m, p.dy_m, p.score, p.contrast, p.second_peak);
       j += buf;
     }
-    if (!p.found) j += ", \"reason\": " + json_string(p.reason);
+    if (!p.found) j += ", \"reason\": " + apps::json_quote(p.reason);
     j += "}";
   }
   j += "], \"warnings\": [";
-  for (std::size_t k = 0; k < e.warnings.size(); ++k) j += (k == 0 ? "" : ", ") + json_string(e.warnings[k]);
+  for (std::size_t k = 0; k < e.warnings.size(); ++k) j += (k == 0 ? "" : ", ") + apps::json_quote(e.warnings[k]);
   return j + "]}\n";
 }
 
