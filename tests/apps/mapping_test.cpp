@@ -135,12 +135,14 @@ TEST(Mapping, SameSeedGivesByteIdenticalTiles) {
 // orthophoto exports as a GeoTIFF in the anchor's UTM zone.
 TEST(Mapping, FieldSurveyFramesDrapeOntoTheGroundAndExport) {
   const auto out = fresh_dir("mapping_field");
+  // The GeoTIFF needs GDAL (the cross build has none): then the occupancy alone.
+  const std::string layers = mapper::geotiff_export_available() ? "[ortho-tif, occupancy]" : "[occupancy]";
   const std::string yaml =
       "backend: sim\noutput_dir: " + out.string() + "\nrun: {duration_s: 60, seed: 4}\nhealth: {period_ms: 1000, print: false}\n"
       "sim: {world: field, flight: survey-100}\n"
       "navigation: {imu: imu0, gnss: gnss0, origin: {latitude_deg: 47.3977, longitude_deg: 8.5456, height_m: 488}}\n"
       "mapping: {dir: map, resolution_m: 0.5, budget_mib: 16, pose: truth, camera: cam0, ground_height_m: 0,\n"
-      "          export: {to: export, layers: [ortho-tif, occupancy]}}\n"
+      "          export: {to: export, layers: " + layers + "}}\n"
       "devices:\n"
       "  - {name: imu0, kind: bmi055}\n"
       "  - {name: gnss0, kind: gnss, rate_hz: 5, period_ms: 5, quality: rtk}\n"
