@@ -6,7 +6,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(STRATA_ESTIMATOR_SOURCES "")
 set(STRATA_ESTIMATOR_PRIVATE_DEPS "")
-foreach(part math ins filters fusion geo eval mavlink mapfusion)
+foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d)
   include(src/${part}/sources.cmake)
 endforeach()
 

@@ -1,3 +1,3 @@
-foreach(part math ins filters fusion geo eval mavlink mapfusion)
+foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d)
   include(${part}_tests.cmake)
 endforeach()
