@@ -1,5 +1,7 @@
 // strata eval ate|rpe: trajectory accuracy of a TUM-format estimate against a reference
-// (docs/evaluation.md); strata eval map: a map's accuracy against its simulated world (cmd_eval_map.cpp).
+// (docs/evaluation.md); strata eval relations: an estimate against the reference relations of the
+// Freiburg SLAM benchmark (docs/freiburg-metric.md); strata eval map: a map's accuracy against its
+// simulated world (cmd_eval_map.cpp).
 // Exit code 0 on success, 1 when a file or the evaluation fails, 2 on usage errors.
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include "commands.hpp"
 #include "strata/apps/run_summary_json.hpp"
 #include "strata/estimator/eval/ate.hpp"
+#include "strata/estimator/eval/relations.hpp"
 #include "strata/estimator/eval/rpe.hpp"
 #include "strata/estimator/eval/tum_trajectory.hpp"
 
@@ -24,11 +27,15 @@ int usage(FILE* out) {
   std::fputs(
       "usage: strata eval ate|rpe --est FILE --ref FILE [--align se3|sim3|none] [--max-dt S] [--offset S]\n"
       "                           [--delta N --delta-unit s|m] [--json]\n"
+      "       strata eval relations --est FILE --relations FILE [--json]\n"
       "       strata eval map MAPDIR --world field|mine|room [--seed N] [--json FILE]   (see strata eval map --help)\n"
       "Compares an estimated trajectory with a reference, both in TUM format (timestamp tx ty tz qx qy qz qw).\n"
       "  ate           absolute trajectory error after alignment (default se3; --max-dt default 0.02 s)\n"
       "  rpe           relative pose error over pairs --delta apart (default 1 s; --max-dt default twice the\n"
       "                reference's median interval; --align sim3 scales the estimate by the ATE sim3 fit)\n"
+      "  relations     the relations metric of the Freiburg SLAM benchmark (Kuemmerle et al. 2009): mean and\n"
+      "                sample std of e_t, e_t^2, e_r, e_r^2 over a .relations file (t1 t2 x y z roll pitch yaw);\n"
+      "                the estimate is interpolated at the relation stamps, relations outside it are skipped\n"
       "  --offset S    added to the estimate's timestamps before matching\n"
       "  --json        one JSON object instead of text\n"
       "See docs/evaluation.md.\n",
@@ -63,7 +70,8 @@ std::string stats_json(const ev::ErrorStats& s, double unit_scale) {
 }
 
 struct Args {
-  std::string metric, est_path, ref_path;
+  std::string metric, est_path, ref_path, relations_path;
+  bool trajectory_options_given = false;  // an option of ate/rpe only
   ev::Alignment alignment = ev::Alignment::se3;
   std::optional<double> max_dt_s;
   double offset_s = 0.0;
@@ -76,7 +84,9 @@ struct Args {
 // Returns an empty string when the arguments are valid, else what was wrong.
 std::string parse_args(int argc, char** argv, Args& a) {
   a.metric = argv[0];
-  if (a.metric != "ate" && a.metric != "rpe") return "the metric must be ate or rpe, got '" + a.metric + "'";
+  if (a.metric != "ate" && a.metric != "rpe" && a.metric != "relations") {
+    return "the metric must be ate, rpe or relations, got '" + a.metric + "'";
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string opt = argv[i];
     if (opt == "--json") {
@@ -86,8 +96,11 @@ std::string parse_args(int argc, char** argv, Args& a) {
     if (i + 1 >= argc) return opt + " needs a value";
     const char* value = argv[++i];
     double number = 0.0;
+    a.trajectory_options_given = a.trajectory_options_given || (opt != "--est" && opt != "--relations");
     if (opt == "--est") {
       a.est_path = value;
+    } else if (opt == "--relations") {
+      a.relations_path = value;
     } else if (opt == "--ref") {
       a.ref_path = value;
     } else if (opt == "--align") {
@@ -119,6 +132,12 @@ std::string parse_args(int argc, char** argv, Args& a) {
       return "unknown option '" + opt + "'";
     }
   }
+  if (a.metric == "relations") {
+    if (a.est_path.empty() || a.relations_path.empty()) return "--est and --relations are required";
+    if (a.trajectory_options_given) return "relations takes only --est, --relations and --json";
+    return {};
+  }
+  if (!a.relations_path.empty()) return "--relations applies to the relations metric only";
   if (a.est_path.empty() || a.ref_path.empty()) return "--est and --ref are required";
   if (a.metric == "ate" && (a.delta || a.delta_unit_given)) return "--delta and --delta-unit apply to rpe only";
   return {};
@@ -203,6 +222,52 @@ int run_rpe(const Args& a, const ev::Trajectory& ref, const ev::Trajectory& est)
   return 0;
 }
 
+std::string mean_std_json(const ev::MeanStd& s) {
+  char text[96];
+  std::snprintf(text, sizeof text, "{\"mean\": %.9g, \"std\": %.9g}", s.mean, s.std);
+  return text;
+}
+
+int run_relations(const Args& a, const ev::Trajectory& est) {
+  const auto relations = ev::read_relations(a.relations_path);
+  if (!relations.ok()) {
+    std::fprintf(stderr, "strata eval: %s\n", relations.error().message.c_str());
+    return 1;
+  }
+  const auto result = ev::compute_relations_metric(est, relations.value());
+  if (!result.ok()) {
+    std::fprintf(stderr, "strata eval: %s\n", result.error().message.c_str());
+    return 1;
+  }
+  const ev::RelationsMetric& r = result.value();
+  if (a.json) {
+    std::printf(
+        "{\"metric\": \"relations\", \"est\": %s, \"est_poses\": %zu, \"relations\": %s, \"relation_count\": %zu, "
+        "\"used\": %zu, \"skipped\": %zu, \"translation_error_m\": %s, \"translation_error_squared_m2\": %s, "
+        "\"rotation_error_deg\": %s, \"rotation_error_squared_deg2\": %s}\n",
+        apps::json_quote(a.est_path).c_str(), est.size(), apps::json_quote(a.relations_path).c_str(),
+        relations.value().size(), r.used, r.skipped, mean_std_json(r.translation_m).c_str(),
+        mean_std_json(r.translation_squared_m2).c_str(), mean_std_json(r.rotation_deg).c_str(),
+        mean_std_json(r.rotation_squared_deg2).c_str());
+    return 0;
+  }
+  std::printf("relations: est %s (%zu poses), relations %s (%zu)\n", a.est_path.c_str(), est.size(),
+              a.relations_path.c_str(), relations.value().size());
+  std::printf("used %zu relations, skipped %zu (a stamp outside the estimate)\n", r.used, r.skipped);
+  const struct {
+    const char* label;
+    const ev::MeanStd& value;
+    const char* unit;
+  } rows[] = {{"abs_translational_error", r.translation_m, "m"},
+              {"sqr_translational_error", r.translation_squared_m2, "m^2"},
+              {"abs_rotational_error", r.rotation_deg, "deg"},
+              {"sqr_rotational_error", r.rotation_squared_deg2, "deg^2"}};
+  for (const auto& row : rows) {
+    std::printf("%-23s %.6f \u00b1 %.6f %s\n", row.label, row.value.mean, row.value.std, row.unit);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
@@ -219,6 +284,7 @@ int cmd_eval(int argc, char** argv) {
     std::fprintf(stderr, "strata eval: %s\n", est.error().message.c_str());
     return 1;
   }
+  if (args.metric == "relations") return run_relations(args, est.value());
   const auto ref = ev::read_tum(args.ref_path);
   if (!ref.ok()) {
     std::fprintf(stderr, "strata eval: %s\n", ref.error().message.c_str());

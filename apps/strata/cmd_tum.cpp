@@ -1,32 +1,77 @@
 // strata tum LOG --topic TOPIC [--out FILE]: writes a pose channel of a log (PoseStamped, e.g.
 // /navigation/pose or /truth/pose) as a TUM trajectory, one line "t tx ty tz qx qy qz qw" per message,
-// for `strata eval` and the TUM/evo tools. Exit 0, 1 when the log cannot be read or the topic has no
-// poses, 2 on usage errors.
+// for `strata eval` and the TUM/evo tools. strata tum --freiburg-odom FILE [--laser-x M] [--out FILE]:
+// the wheel odometry of a Freiburg benchmark log (t x y theta vx wz) as a TUM trajectory at its own
+// stamps (the robot origin, or a laser M metres ahead of it), the baseline of `strata eval relations`
+// (docs/freiburg-metric.md). Exit 0, 1 when the input cannot be read or has no poses, 2 on
+// usage errors.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "commands.hpp"
 #include "strata/core/cdr/ros2_codec.hpp"
 #include "strata/core/mcap/reader.hpp"
+#include "strata/estimator/eval/tum_trajectory.hpp"
+#include "strata/estimator/slam2d/freiburg_log.hpp"
 
 namespace strata::cli {
 
 namespace {
 int usage(FILE* out) {
   std::fputs("usage: strata tum LOG --topic TOPIC [--out FILE]\n"
-             "Writes the geometry_msgs/msg/PoseStamped messages of TOPIC as a TUM trajectory (stdout by default).\n",
+             "       strata tum --freiburg-odom FILE [--laser-x M] [--out FILE]\n"
+             "Writes the geometry_msgs/msg/PoseStamped messages of TOPIC as a TUM trajectory (stdout by default),\n"
+             "or the rows of a Freiburg benchmark odometry log (t x y theta vx wz) as planar poses at their stamps:\n"
+             "the robot origin's, or with --laser-x those of a laser M metres ahead of it (FR079: 0.04).\n",
              out);
   return out == stdout ? 0 : 2;
+}
+
+int freiburg_odometry_to_tum(const std::string& odometry_path, double laser_x_m, const std::string& out_path) {
+  namespace ev = estimator::eval;
+  const auto log = estimator::slam2d::FreiburgOdometryLog::read(odometry_path);
+  if (!log.ok()) {
+    std::fprintf(stderr, "strata tum: %s\n", log.error().message.c_str());
+    return 1;
+  }
+  ev::Trajectory trajectory;
+  for (const auto& row : log.value().records()) {
+    const estimator::slam2d::Pose2d T = row.T_odom_robot * estimator::slam2d::Pose2d{laser_x_m, 0.0, 0.0};
+    trajectory.push_back(ev::StampedPose{row.time, estimator::Vec3(T.x_m, T.y_m, 0.0),
+                                         estimator::Quat(Eigen::AngleAxisd(T.yaw_rad, estimator::Vec3::UnitZ()))});
+  }
+  if (out_path.empty()) {
+    std::fputs(ev::format_tum(trajectory).c_str(), stdout);
+  } else if (const auto written = ev::write_tum(out_path, trajectory); !written.ok()) {
+    std::fprintf(stderr, "strata tum: %s\n", written.error().message.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "strata tum: %zu poses (%zu duplicate rows dropped)\n", trajectory.size(),
+               log.value().duplicates_dropped());
+  return 0;
 }
 }  // namespace
 
 int cmd_tum(int argc, char** argv) {
-  std::string log, topic, out_path;
+  std::string log, topic, out_path, freiburg_odometry;
+  double laser_x_m = 0.0;
+  bool laser_x_given = false;
   for (int i = 0; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") return usage(stdout);
-    if ((arg == "--topic" || arg == "--out") && i + 1 < argc) {
-      (arg == "--topic" ? topic : out_path) = argv[++i];
+    if (arg == "--laser-x" && i + 1 < argc) {
+      char* end = nullptr;
+      const char* value = argv[++i];
+      laser_x_m = std::strtod(value, &end);
+      if (end == value || *end != '\0' || !std::isfinite(laser_x_m) || std::fabs(laser_x_m) > 100.0) {
+        std::fprintf(stderr, "strata tum: --laser-x must be a distance in metres (at most 100), got '%s'\n", value);
+        return usage(stderr);
+      }
+      laser_x_given = true;
+    } else if ((arg == "--topic" || arg == "--out" || arg == "--freiburg-odom") && i + 1 < argc) {
+      (arg == "--topic" ? topic : arg == "--out" ? out_path : freiburg_odometry) = argv[++i];
     } else if (arg.rfind("--", 0) != 0 && log.empty()) {
       log = arg;
     } else {
@@ -34,7 +79,11 @@ int cmd_tum(int argc, char** argv) {
       return usage(stderr);
     }
   }
-  if (log.empty() || topic.empty()) return usage(stderr);
+  if (!freiburg_odometry.empty()) {
+    if (!log.empty() || !topic.empty()) return usage(stderr);
+    return freiburg_odometry_to_tum(freiburg_odometry, laser_x_m, out_path);
+  }
+  if (log.empty() || topic.empty() || laser_x_given) return usage(stderr);
   auto reader = core::mcap::McapReader::open_file(log);
   if (!reader.ok()) {
     std::fprintf(stderr, "strata tum: %s\n", reader.error().message.c_str());

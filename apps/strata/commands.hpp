@@ -35,5 +35,7 @@ int cmd_replay(int argc, char** argv);
 int cmd_sim(int argc, char** argv);
 int cmd_tum(int argc, char** argv);
 int cmd_info(int argc, char** argv);
+int cmd_slam2d(int argc, char** argv);
+int cmd_vio(int argc, char** argv);
 
 }  // namespace strata::cli

@@ -1,3 +1,3 @@
-foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d)
+foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d stereo)
   include(${part}_tests.cmake)
 endforeach()
