@@ -103,8 +103,11 @@ Slam2dScanResult LidarSlam2d::add_scan(const LaserScanView& scan, const Pose2d* 
   Pose2d T_local_base = T_local_predicted;
   const int matching = submaps_.matching_submap();
   if (have_pose_ && matching >= 0) {
-    const GridRefinement r = refine_against_grid(submaps_.submap(matching).grid, match_points_, T_local_predicted,
-                                                 T_local_predicted, config_.local_matching);
+    const ProbabilityGrid& grid = submaps_.submap(matching).grid;
+    const Pose2d T_local_seed = match_correlative(grid, match_points_, T_local_predicted, config_.local_search).T_grid_scan;
+    // As Cartographer: the translation is pulled towards the prediction, the heading towards the search's.
+    const Pose2d T_local_prior{T_local_predicted.x_m, T_local_predicted.y_m, T_local_seed.yaw_rad};
+    const GridRefinement r = refine_against_grid(grid, match_points_, T_local_prior, T_local_seed, config_.local_matching);
     T_local_base = r.T_grid_scan;
     result.match_covariance = r.covariance;
     result.match_probability = r.mean_probability;

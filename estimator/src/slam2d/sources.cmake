@@ -2,6 +2,7 @@
 # pose graph (docs/lidar-slam.md).
 list(APPEND STRATA_ESTIMATOR_SOURCES
   src/slam2d/branch_and_bound_matcher.cpp
+  src/slam2d/correlative_matcher.cpp
   src/slam2d/freiburg_log.cpp
   src/slam2d/grid_refiner.cpp
   src/slam2d/lidar_slam2d.cpp

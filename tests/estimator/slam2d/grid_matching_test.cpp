@@ -1,5 +1,6 @@
 // The probability grid, the Gauss-Newton refiner and the branch-and-bound matcher on a synthetic corridor.
 #include "strata/estimator/slam2d/branch_and_bound_matcher.hpp"
+#include "strata/estimator/slam2d/correlative_matcher.hpp"
 #include "strata/estimator/slam2d/grid_refiner.hpp"
 #include "strata/estimator/slam2d/precomputation_grid.hpp"
 #include "strata/estimator/slam2d/probability_grid.hpp"
@@ -105,6 +106,27 @@ TEST(GridRefiner, RecoversAnOffsetOfAFewCells) {
   EXPECT_GT(r.mean_probability, 0.6);
   // Along the corridor the match is weakest: its variance is the largest of the two translations.
   EXPECT_GT(r.covariance(0, 0), r.covariance(1, 1));
+}
+
+TEST(CorrelativeMatcher, RecoversATurnTooLargeForTheGradient) {
+  GridFixture f;
+  const auto world = test::ring_corridor();
+  const Pose2d truth = test::ring_pose(4.0);
+  f.map(world, {test::ring_pose(0.0), test::ring_pose(2.0), test::ring_pose(4.0), test::ring_pose(6.0)});
+  const auto points = scan_points_from(world, truth);
+  const Pose2d predicted{truth.x_m + 0.06, truth.y_m - 0.04, truth.yaw_rad + 0.2};  // 11.5 degrees off
+  const CorrelativeMatch m = match_correlative(f.grid, points, predicted, CorrelativeMatcherConfig{});
+  EXPECT_NEAR(m.T_grid_scan.x_m, truth.x_m, 0.051);
+  EXPECT_NEAR(m.T_grid_scan.y_m, truth.y_m, 0.051);
+  EXPECT_NEAR(m.T_grid_scan.yaw_rad, truth.yaw_rad, 0.01);  // two angular steps: the penalty leans towards the prediction
+  GridRefinerConfig no_prior;
+  no_prior.translation_weight = no_prior.rotation_weight = 0.0;
+  const GridRefinement refined = refine_against_grid(f.grid, points, m.T_grid_scan, m.T_grid_scan, no_prior);
+  EXPECT_NEAR(refined.T_grid_scan.yaw_rad, truth.yaw_rad, 0.003);
+  // A window of zero leaves the prediction alone.
+  CorrelativeMatcherConfig off;
+  off.linear_window_m = 0.0;
+  EXPECT_EQ(match_correlative(f.grid, points, predicted, off).T_grid_scan.yaw_rad, predicted.yaw_rad);
 }
 
 TEST(GridRefiner, TheCostGradientMatchesFiniteDifferences) {

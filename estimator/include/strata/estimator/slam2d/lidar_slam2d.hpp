@@ -12,6 +12,7 @@
 // ride on the last node before them.
 #include "strata/core/status.hpp"
 #include "strata/estimator/slam2d/branch_and_bound_matcher.hpp"
+#include "strata/estimator/slam2d/correlative_matcher.hpp"
 #include "strata/estimator/slam2d/grid_refiner.hpp"
 #include "strata/estimator/slam2d/laser_scan.hpp"
 #include "strata/estimator/slam2d/pose2d.hpp"
@@ -38,6 +39,8 @@ struct Slam2dConfig {
   std::size_t loop_min_points = 200;   // and for loop-closure search
   float loop_max_voxel_m = 0.9F;
   SubmapStoreConfig submaps;
+  // Local matching: an optional correlative search around the prediction, then Gauss-Newton.
+  CorrelativeMatcherConfig local_search;
   GridRefinerConfig local_matching;
   // Motion filter: a scan becomes a node when it moved this far, turned this much or this long passed.
   double node_min_distance_m = 0.2;
