@@ -13,10 +13,9 @@ namespace strata::estimator::eval {
 
 namespace {
 
-// int64 nanoseconds hold +-9.2e9 s; +-4e9 s leaves room for the difference of any two stamps.
-constexpr std::int64_t kMaxWholeSeconds = 4'000'000'000LL;
-
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+}  // namespace
 
 bool plain_decimal_ns(std::string_view token, std::int64_t& ns) {
   std::size_t i = 0;
@@ -25,7 +24,7 @@ bool plain_decimal_ns(std::string_view token, std::int64_t& ns) {
   std::int64_t whole = 0;
   std::size_t digits = 0;
   for (; i < token.size() && token[i] >= '0' && token[i] <= '9'; ++i, ++digits) {
-    if (whole > kMaxWholeSeconds) return false;
+    if (whole > kMaxStampSeconds) return false;
     whole = whole * 10 + (token[i] - '0');
   }
   std::int64_t frac = 0;
@@ -37,14 +36,12 @@ bool plain_decimal_ns(std::string_view token, std::int64_t& ns) {
       else if (frac_digits == 9) round_up = token[i] >= '5';
     }
   }
-  if (i != token.size() || digits + frac_digits == 0 || whole > kMaxWholeSeconds) return false;
+  if (i != token.size() || digits + frac_digits == 0 || whole > kMaxStampSeconds) return false;
   for (std::size_t d = frac_digits; d < 9; ++d) frac *= 10;
   ns = whole * 1'000'000'000LL + frac + (round_up ? 1 : 0);
   if (negative) ns = -ns;
   return true;
 }
-
-}  // namespace
 
 bool RecordLines::next(std::vector<std::string_view>& fields) {
   while (!rest_.empty()) {
@@ -83,7 +80,7 @@ std::string parse_seconds(std::string_view token, core::Timestamp& time) {
   double seconds = 0.0;
   std::string problem = parse_finite(token, seconds);
   if (!problem.empty()) return problem;
-  if (std::fabs(seconds) > static_cast<double>(kMaxWholeSeconds)) {
+  if (std::fabs(seconds) > static_cast<double>(kMaxStampSeconds)) {
     return "is out of range ('" + std::string(token) + "', at most 4e9 s either way)";
   }
   time = core::Timestamp::from_seconds(seconds);

@@ -1,5 +1,7 @@
 #include "strata/estimator/eval/tum_trajectory.hpp"
 
+#include "strata/estimator/eval/text_records.hpp"
+
 #include <array>
 #include <charconv>
 #include <cerrno>
@@ -15,52 +17,11 @@ namespace strata::estimator::eval {
 namespace {
 
 constexpr std::array<const char*, 8> kColumnNames = {"timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
-// int64 nanoseconds hold +-9.2e9 s. Stamps are limited to +-4e9 s (Unix time until 2096) so that the
-// difference of any two, plus an offset, still fits.
-constexpr std::int64_t kMaxWholeSeconds = 4'000'000'000LL;
 
 bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; }
 
-// Plain decimal text ([+-]digits[.digits]) to nanoseconds without going through a double; digits past
-// the ninth decimal round half away from zero. Returns false for other notations.
-bool exact_decimal_ns(std::string_view token, std::int64_t& ns) {
-  std::size_t i = 0;
-  bool negative = false;
-  if (i < token.size() && (token[i] == '+' || token[i] == '-')) negative = token[i++] == '-';
-  std::int64_t whole = 0;
-  std::size_t whole_digits = 0;
-  for (; i < token.size() && token[i] >= '0' && token[i] <= '9'; ++i, ++whole_digits) {
-    if (whole > kMaxWholeSeconds) return false;
-    whole = whole * 10 + (token[i] - '0');
-  }
-  std::int64_t frac = 0;
-  std::size_t frac_digits = 0;
-  bool round_up = false;
-  if (i < token.size() && token[i] == '.') {
-    for (++i; i < token.size() && token[i] >= '0' && token[i] <= '9'; ++i, ++frac_digits) {
-      if (frac_digits < 9) frac = frac * 10 + (token[i] - '0');
-      else if (frac_digits == 9) round_up = token[i] >= '5';
-    }
-  }
-  if (i != token.size() || whole_digits + frac_digits == 0 || whole > kMaxWholeSeconds) return false;
-  for (std::size_t d = frac_digits; d < 9; ++d) frac *= 10;
-  ns = whole * 1'000'000'000LL + frac + (round_up ? 1 : 0);
-  if (negative) ns = -ns;
-  return true;
-}
-
 std::string line_error(const std::string& source, std::size_t line, const std::string& what) {
   return "trajectory " + source + ": line " + std::to_string(line) + ": " + what;
-}
-
-std::string format_seconds(core::Timestamp t) {
-  const std::int64_t ns = t.ns;
-  const std::uint64_t magnitude = ns < 0 ? 0 - static_cast<std::uint64_t>(ns) : static_cast<std::uint64_t>(ns);
-  char text[48];
-  std::snprintf(text, sizeof text, "%s%llu.%09llu", ns < 0 ? "-" : "",
-                static_cast<unsigned long long>(magnitude / 1'000'000'000ULL),
-                static_cast<unsigned long long>(magnitude % 1'000'000'000ULL));
-  return text;
 }
 
 }  // namespace
@@ -113,8 +74,8 @@ core::InitResult<Trajectory> parse_tum(std::string_view text, const std::string&
     }
 
     std::int64_t time_ns = 0;
-    if (!exact_decimal_ns(tokens[0], time_ns)) {
-      if (std::fabs(values[0]) > static_cast<double>(kMaxWholeSeconds)) {
+    if (!plain_decimal_ns(tokens[0], time_ns)) {
+      if (std::fabs(values[0]) > static_cast<double>(kMaxStampSeconds)) {
         return core::InitError{core::ErrorCode::corrupt_data,
                                line_error(source, line_number,
                                           "timestamp " + std::string(tokens[0]) + " is out of range")};

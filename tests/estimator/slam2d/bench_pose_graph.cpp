@@ -1,7 +1,7 @@
 // Cost of optimizing the pose graph at the size planar SLAM reaches: 10 laps of a 87.5 m square, 7001
 // poses, 7000 odometry constraints and 252 loop closures, every pose starting where odometry puts it.
-// BM_OneIteration (one linearization, factorization and step on an analysed pattern) is the baseline;
-// BM_Resolve is a full solve on the same pattern, BM_FirstSolve adds the ordering and symbolic analysis
+// BM_Resolve/OneIteration (one linearization, factorization and step on an analysed pattern) is the
+// baseline; BM_Resolve/Converged a full solve on the same pattern; BM_FirstSolve adds the ordering and symbolic analysis
 // that follow new poses or constraints, which is what each background optimization pays.
 #include "pose_graph_scenario.hpp"
 
@@ -39,9 +39,11 @@ void count(benchmark::State& state, const PoseGraphSolveReport& report) {
   state.counters["converged"] = report.converged ? 1.0 : 0.0;
 }
 
-void BM_OneIteration(benchmark::State& state) {
+// Re-solves from odometry after the pattern was analysed: one LM iteration (the baseline) or as many as
+// it takes to converge.
+void BM_Resolve(benchmark::State& state, int max_iterations) {
   PoseGraphConfig config;
-  config.max_iterations = 1;
+  config.max_iterations = max_iterations;
   PoseGraph2d graph;
   load_or_skip(graph, config, state);
   graph.optimize();  // analyses the pattern
@@ -55,23 +57,8 @@ void BM_OneIteration(benchmark::State& state) {
   }
   count(state, report);
 }
-BENCHMARK(BM_OneIteration)->Unit(benchmark::kMillisecond);
-
-void BM_Resolve(benchmark::State& state) {
-  PoseGraph2d graph;
-  load_or_skip(graph, PoseGraphConfig{}, state);
-  graph.optimize();
-  PoseGraphSolveReport report;
-  for (auto _ : state) {
-    state.PauseTiming();
-    reset_to_odometry(graph);
-    state.ResumeTiming();
-    report = graph.optimize();
-    benchmark::DoNotOptimize(report);
-  }
-  count(state, report);
-}
-BENCHMARK(BM_Resolve)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Resolve, OneIteration, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Resolve, Converged, PoseGraphConfig{}.max_iterations)->Unit(benchmark::kMillisecond);
 
 void BM_FirstSolve(benchmark::State& state) {
   PoseGraph2d graph;

@@ -4,7 +4,7 @@
 //    the loop-closure searches that fall on it (the graph is optimised outside, as onboard). The
 //    counter headroom = sensor period / time per scan; the issue asks for >= 5.
 //  - BM_LocalMatch: the Gauss-Newton refinement alone.
-//  - BM_BranchAndBound vs BM_ExhaustiveSearch: the same search window (1 m, 10 degrees) scored by
+//  - BM_WindowSearch/BranchAndBound vs /Exhaustive: the same search window (1 m, 10 degrees) scored by
 //    branch and bound and by trying every candidate at full resolution (the baseline: same best score).
 #include "strata/estimator/slam2d/branch_and_bound_matcher.hpp"
 #include "strata/estimator/slam2d/grid_refiner.hpp"
@@ -113,10 +113,12 @@ BENCHMARK(BM_LocalMatch)->Unit(benchmark::kMicrosecond);
 constexpr double kWindow_m = 1.0;
 constexpr double kWindow_rad = 0.1745;
 
-void BM_BranchAndBound(benchmark::State& state) {
+// depth 7: branch and bound over 2^0..2^6-cell maximum grids; depth 1 has no coarse levels, so it
+// scores every candidate at full resolution: the baseline, which must find the same best score.
+void BM_WindowSearch(benchmark::State& state, int depth) {
   const MatchFixture f;
   BranchAndBoundMatcher matcher;
-  (void)matcher.init(BranchAndBoundConfig{kWindow_m, kWindow_rad, 1024, kBeams}, 7);
+  (void)matcher.init(BranchAndBoundConfig{kWindow_m, kWindow_rad, 1024, kBeams}, depth);
   const Pose2d start{f.truth.x_m + 0.4, f.truth.y_m - 0.3, f.truth.yaw_rad + 0.05};
   float score = 0.0F;
   for (auto _ : state) {
@@ -126,23 +128,8 @@ void BM_BranchAndBound(benchmark::State& state) {
   }
   state.counters["score"] = static_cast<double>(score);
 }
-BENCHMARK(BM_BranchAndBound)->Unit(benchmark::kMicrosecond);
-
-// The baseline: a depth-1 matcher has no coarse levels, so it scores every candidate.
-void BM_ExhaustiveSearch(benchmark::State& state) {
-  const MatchFixture f;
-  BranchAndBoundMatcher matcher;
-  (void)matcher.init(BranchAndBoundConfig{kWindow_m, kWindow_rad, 1024, kBeams}, 1);
-  const Pose2d start{f.truth.x_m + 0.4, f.truth.y_m - 0.3, f.truth.yaw_rad + 0.05};
-  float score = 0.0F;
-  for (auto _ : state) {
-    const BranchAndBoundMatch m = matcher.match(f.stack, f.points, start, 0.5F);
-    score = m.score;
-    benchmark::DoNotOptimize(m);
-  }
-  state.counters["score"] = static_cast<double>(score);
-}
-BENCHMARK(BM_ExhaustiveSearch)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WindowSearch, BranchAndBound, 7)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowSearch, Exhaustive, 1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace strata::estimator::slam2d

@@ -2,6 +2,7 @@
 // Helpers for the plain-text benchmark files (relations, Freiburg logs): one record per line, fields
 // separated by spaces or tabs, '#' starting a comment line. Offline tooling: allocates freely.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,6 +29,14 @@ class RecordLines {
 // Empty when `token` is a finite number (stored in `value`), else what is wrong: "is not a number
 // ('x')" or "is not finite ('nan')".
 std::string parse_finite(std::string_view token, double& value);
+
+// Stamps are limited to +-4e9 s (Unix time until 2096), so that the difference of any two, plus an
+// offset, still fits int64 nanoseconds.
+inline constexpr std::int64_t kMaxStampSeconds = 4'000'000'000LL;
+
+// Plain decimal text ([+-]digits[.digits]) to nanoseconds without a double; digits past the ninth
+// round half away from zero. False for other notations and beyond kMaxStampSeconds.
+bool plain_decimal_ns(std::string_view token, std::int64_t& ns);
 
 // Seconds to a Timestamp. Plain decimal text ([+-]digits[.digits]) is read exactly to the nanosecond, so
 // stamps written with 6 or 9 decimals compare equal across files; digits past the ninth round half away
