@@ -84,6 +84,11 @@ Slam2dScanResult LidarSlam2d::add_scan(const LaserScanView& scan, const Pose2d* 
     ++counters_.scans_dropped;
     return result;
   }
+  if (T_odom_base && !(std::isfinite(T_odom_base->x_m) && std::isfinite(T_odom_base->y_m) &&
+                       std::isfinite(T_odom_base->yaw_rad))) {
+    ++counters_.odometry_rejected;  // matched from the last pose instead
+    T_odom_base = nullptr;
+  }
   const ScanPointCounts pc =
       scan_to_points(scan, config_.T_base_laser, config_.min_range_m, config_.max_range_m, points_base_);
   counters_.no_return += pc.no_return;

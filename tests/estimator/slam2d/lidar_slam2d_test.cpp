@@ -178,6 +178,13 @@ TEST(LidarSlam2d, BadScansAreCountedNotFatal) {
   v.time_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(slam.add_scan(v, nullptr).accepted);
   EXPECT_EQ(slam.counters().scans_dropped, 1U);
+  // NaN odometry is refused, and the scan is matched from the last pose.
+  const LoopRun run = make_run();
+  const Pose2d nan_odometry{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  const Slam2dScanResult r = slam.add_scan(run.scans[0].view(2.0), &nan_odometry);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_TRUE(std::isfinite(r.T_local_base.x_m));
+  EXPECT_EQ(slam.counters().odometry_rejected, 1U);
   Slam2dConfig broken = config;
   broken.loop_sigma.translation_m = 0.0;
   EXPECT_FALSE(LidarSlam2d{}.init(broken).ok());

@@ -74,6 +74,7 @@ struct Slam2dCounters {
   std::uint64_t nodes = 0;
   std::uint64_t scans_dropped = 0;      // no capacity for the scan
   std::uint64_t scans_without_points = 0;
+  std::uint64_t odometry_rejected = 0;  // non-finite odometry poses
   std::uint64_t no_return = 0;          // readings
   std::uint64_t out_of_range = 0;
   std::uint64_t non_finite = 0;
