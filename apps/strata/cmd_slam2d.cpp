@@ -179,6 +179,12 @@ int cmd_slam2d(int argc, char** argv) {
   std::printf("readings: %llu no-return, %llu beyond max range, %llu non-finite; scans without odometry %zu\n",
               static_cast<unsigned long long>(c.no_return), static_cast<unsigned long long>(c.out_of_range),
               static_cast<unsigned long long>(c.non_finite), without_odometry);
+  if (c.node_points_dropped > 0 || c.constraints_dropped > 0 || c.submaps_not_started > 0) {
+    std::fprintf(stderr, "strata slam2d: warning: capacity reached: %llu node points, %llu constraints, %llu submaps dropped\n",
+                 static_cast<unsigned long long>(c.node_points_dropped),
+                 static_cast<unsigned long long>(c.constraints_dropped),
+                 static_cast<unsigned long long>(c.submaps_not_started));
+  }
   std::printf("%.1f s of data in %.2f s wall: %.1fx real time (one core)\n", span_s, wall_s, realtime);
   std::printf("wrote %s (%d poses)\n", a.out.c_str(), slam.scan_count());
   if (!a.json.empty()) {

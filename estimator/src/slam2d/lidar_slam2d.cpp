@@ -165,6 +165,7 @@ void LidarSlam2d::add_node(double time_s, const Pose2d& T_local_base, const Pose
   n.points_begin = node_points_.size();
   node_points_.insert(node_points_.end(), points_base_.begin(), points_base_.begin() + static_cast<std::ptrdiff_t>(kept));
   n.points_end = node_points_.size();
+  counters_.node_points_dropped += points_base_.size() - kept;
   adaptive_voxel_filter(points_base_, config_.loop_min_points, config_.loop_max_voxel_m, filter_scratch_, points_local_);
   const std::size_t loop_room = loop_points_.capacity() - loop_points_.size();
   const std::size_t loop_kept = std::min(loop_room, filter_scratch_.size());
@@ -172,6 +173,7 @@ void LidarSlam2d::add_node(double time_s, const Pose2d& T_local_base, const Pose
   loop_points_.insert(loop_points_.end(), filter_scratch_.begin(),
                       filter_scratch_.begin() + static_cast<std::ptrdiff_t>(loop_kept));
   n.loop_points_end = loop_points_.size();
+  counters_.node_points_dropped += filter_scratch_.size() - loop_kept;
 
   // Insert into the growing submaps, in the local frame.
   points_local_.clear();

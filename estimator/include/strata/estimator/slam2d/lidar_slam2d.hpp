@@ -84,6 +84,7 @@ struct Slam2dCounters {
   std::uint64_t optimisations = 0;
   std::uint64_t constraints_dropped = 0;
   std::uint64_t submaps_not_started = 0;
+  std::uint64_t node_points_dropped = 0;  // the node point arenas (map rendering, loop search) were full
 };
 
 struct Slam2dScanResult {
