@@ -1,6 +1,7 @@
 // strata slam2d: the planar lidar SLAM front-end and pose graph on a Freiburg-format scan and odometry
 // log (../shared/data/freiburg2d/README.md), writing the optimised pose at every scan time as TUM.
 // Exit code 0 on success, 1 when a file fails, 2 on usage errors.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,7 +25,7 @@ namespace s2 = estimator::slam2d;
 int usage(FILE* out) {
   std::fputs(
       "usage: strata slam2d --scans FILE [--odom FILE] --out TRAJ.tum [--map OUT.pgm] [--laser X,Y,YAW]\n"
-      "                     [--frame base|laser] [--angle-increment RAD] [--json FILE]\n"
+      "                     [--frame base|laser] [--angle-increment RAD] [--max-scans N] [--json FILE]\n"
       "Runs planar lidar SLAM (submaps, scan matching, loop closure, pose graph) on a Freiburg-format log\n"
       "and writes the optimised pose at every scan time in TUM format.\n"
       "  --odom FILE          wheel odometry (t x y theta vx wz) as the motion prior; without it the scan\n"
@@ -33,6 +34,7 @@ int usage(FILE* out) {
       "  --frame base|laser   which frame the trajectory gives (default base)\n"
       "  --angle-increment R  replaces the log's beam spacing (the export assumes pi/(n-1))\n"
       "  --map OUT.pgm        the occupancy grid at the optimised poses (5 cm cells, PGM)\n"
+      "  --max-scans N        only the log's first N scans\n"
       "  --json FILE          counts, timing and real-time factor as JSON\n"
       "See docs/lidar-slam.md.\n",
       out);
@@ -44,6 +46,7 @@ struct Args {
   s2::Pose2d T_base_laser;
   bool laser_frame = false;
   std::optional<float> angle_increment_rad;
+  std::size_t max_scans = 0;  // 0: all
 };
 
 bool parse_pose(const char* text, s2::Pose2d& pose) {
@@ -71,6 +74,11 @@ std::string parse_args(int argc, char** argv, Args& a) {
       const std::string v = value;
       if (v != "base" && v != "laser") return "--frame must be base or laser, got '" + v + "'";
       a.laser_frame = v == "laser";
+    } else if (opt == "--max-scans") {
+      char* end = nullptr;
+      const long long v = std::strtoll(value, &end, 10);
+      if (end == value || *end != '\0' || v < 1) return "--max-scans must be a positive whole number";
+      a.max_scans = static_cast<std::size_t>(v);
     } else if (opt == "--angle-increment") {
       char* end = nullptr;
       const double v = std::strtod(value, &end);
@@ -116,14 +124,15 @@ int cmd_slam2d(int argc, char** argv) {
     odom = std::move(read).value();
   }
   const s2::FreiburgScanLog& log = scans.value();
+  const std::size_t scan_count = a.max_scans > 0 ? std::min(a.max_scans, log.size()) : log.size();
 
   s2::Slam2dConfig config;
   config.T_base_laser = a.T_base_laser;
-  config.max_scans = static_cast<int>(log.size());
+  config.max_scans = static_cast<int>(scan_count);
   std::size_t most_beams = 1;
-  for (std::size_t i = 0; i < log.size(); ++i) most_beams = std::max(most_beams, log.scan(i).ranges_m.size());
+  for (std::size_t i = 0; i < scan_count; ++i) most_beams = std::max(most_beams, log.scan(i).ranges_m.size());
   config.max_points_per_scan = static_cast<int>(most_beams);
-  config.max_nodes = static_cast<int>(log.size());
+  config.max_nodes = static_cast<int>(scan_count);
   config.max_constraints = 8 * config.max_nodes + 20000;
   config.submaps.max_submaps = config.max_nodes / config.submaps.insertions_per_submap + 8;
   s2::LidarSlam2d slam;
@@ -134,7 +143,7 @@ int cmd_slam2d(int argc, char** argv) {
 
   std::size_t without_odometry = 0;
   const auto started = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < log.size(); ++i) {
+  for (std::size_t i = 0; i < scan_count; ++i) {
     std::optional<s2::Pose2d> T_odom_base;
     if (odom) {
       auto at = odom->odometry_at(log.time(i));
@@ -170,7 +179,7 @@ int cmd_slam2d(int argc, char** argv) {
   }
 
   const s2::Slam2dCounters& c = slam.counters();
-  const double span_s = log.size() > 1 ? (log.time(log.size() - 1) - log.time(0)).to_seconds() : 0.0;
+  const double span_s = scan_count > 1 ? (log.time(scan_count - 1) - log.time(0)).to_seconds() : 0.0;
   const double realtime = wall_s > 0.0 ? span_s / wall_s : 0.0;
   std::printf("scans %llu, nodes %llu, submaps %d, loop searches %llu, loop closures %llu, optimisations %llu\n",
               static_cast<unsigned long long>(c.scans), static_cast<unsigned long long>(c.nodes),

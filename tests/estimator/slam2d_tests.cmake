@@ -15,3 +15,9 @@ strata_add_benchmark(bench_slam2d SOURCES slam2d/bench_slam2d.cpp DEPS strata::e
 if(TARGET bench_slam2d)
   target_include_directories(bench_slam2d PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+if(NOT STRATA_TEST_ONLY_LABELS AND EXISTS ${freiburg2d}/aces.relations)
+  add_test(NAME strata_slam2d_aces
+           COMMAND ${CMAKE_COMMAND} "-DSTRATA=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:strata>"
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/slam2d_aces_work -DDATA=${freiburg2d}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/slam2d/strata_slam2d_freiburg.cmake)
+endif()
