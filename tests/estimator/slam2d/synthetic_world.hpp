@@ -32,7 +32,7 @@ inline std::vector<Segment> ring_corridor() {
   box(3.0, 6.4, 3.8, 7.2);
   box(10.2, -2.0, 10.8, -1.2);
   box(-11.0, 2.5, -10.4, 3.5);
-  w.push_back({{0.0, -8.0}, {0.0, -6.8}});  // a stub wall
+  w.push_back({{0.0, -8.0}, {0.0, -6.8}});  // a short wall sticking out
   w.push_back({{-3.0, 8.0}, {-2.0, 6.9}});  // a slanted one
   return w;
 }
