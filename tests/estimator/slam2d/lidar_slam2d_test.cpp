@@ -75,12 +75,13 @@ double max_error_m(const LidarSlam2d& slam, const LoopRun& run) {
   return worst;
 }
 
-std::unique_ptr<LidarSlam2d> run_slam(const LoopRun& run, const Slam2dConfig& config) {
+// `stride` 2 feeds every other scan (0.4 m apart): the same two laps and loop closures at half the cost.
+std::unique_ptr<LidarSlam2d> run_slam(const LoopRun& run, const Slam2dConfig& config, int stride = 1) {
   auto slam = std::make_unique<LidarSlam2d>();
   EXPECT_TRUE(slam->init(config).ok());
   // Odometry relative to its own start, as a robot's would be.
   const Pose2d T_start_odom = run.odometry[0].inverse();
-  for (int i = 0; i < kScans; ++i) {
+  for (int i = 0; i < kScans; i += stride) {
     const Pose2d odom = T_start_odom * run.odometry[static_cast<std::size_t>(i)];
     (void)slam->add_scan(run.scans[static_cast<std::size_t>(i)].view(i * 0.2), &odom);
   }
@@ -124,8 +125,10 @@ TEST(LidarSlam2d, ClosesTheLoopOfTwoLapsWithDriftingOdometry) {
 
 TEST(LidarSlam2d, SameInputGivesBitIdenticalPoses) {
   const LoopRun run = make_run();
-  const auto a = run_slam(run, test_config());
-  const auto b = run_slam(run, test_config());
+  // Every other scan, so that the two runs stay inside the test timeout under qemu.
+  const auto a = run_slam(run, test_config(), 2);
+  const auto b = run_slam(run, test_config(), 2);
+  EXPECT_GT(a->counters().loop_closures, 0U);
   ASSERT_EQ(a->scan_count(), b->scan_count());
   for (int i = 0; i < a->scan_count(); ++i) {
     ASSERT_EQ(a->scan_pose(i).x_m, b->scan_pose(i).x_m);
