@@ -2,12 +2,13 @@
 # trajectory evaluation and the MAVLink output to a flight controller. Depends on core only: the apps
 # adapt driver samples into the estimator's input types, which is the one logged boundary replay uses.
 # Each part lists its sources in src/<part>/sources.cmake, appending to STRATA_ESTIMATOR_SOURCES.
-# OpenCV is optional and private: only stereo/'s image stage uses it (src/stereo/sources.cmake).
+# OpenCV is optional and private: stereo/'s image stage and survey/'s input use it, survey/ also exiv2
+# (src/stereo/sources.cmake, src/survey/sources.cmake).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(STRATA_ESTIMATOR_SOURCES "")
 set(STRATA_ESTIMATOR_PRIVATE_DEPS "")
-foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d stereo)
+foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d stereo survey)
   include(src/${part}/sources.cmake)
 endforeach()
 

@@ -1,0 +1,20 @@
+# estimator/survey: the capture-time and JPEG-structure parsers everywhere (also under qemu); the
+# folder reader on JPEGs written here where the build has exiv2 and OpenCV; and the real Seneca
+# survey (../shared/data/seneca) against its image_index.csv where that folder exists.
+strata_add_test(estimator_survey_parsers_test
+  SOURCES survey/capture_time_test.cpp survey/jpeg_structure_test.cpp
+  DEPS strata::estimator PORTABLE)
+
+get_property(estimator_has_survey GLOBAL PROPERTY STRATA_ESTIMATOR_HAS_SURVEY)
+if(estimator_has_survey)
+  # The tests write their JPEGs with OpenCV and tag them with exiv2 (PkgConfig::EXIV2 is global).
+  find_package(OpenCV 4 QUIET COMPONENTS core imgcodecs)
+  strata_add_test(estimator_survey_input_test SOURCES survey/image_folder_test.cpp
+    DEPS strata::estimator PkgConfig::EXIV2 opencv_core opencv_imgcodecs INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/survey)
+  set(seneca ${PROJECT_SOURCE_DIR}/../shared/data/seneca)
+  if(EXISTS ${seneca}/image_index.csv)
+    strata_add_test(estimator_survey_seneca_test SOURCES survey/seneca_input_test.cpp
+      DEPS strata::estimator PkgConfig::EXIV2 INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/survey
+      DEFINITIONS STRATA_SENECA="${seneca}")
+  endif()
+endif()
