@@ -23,7 +23,7 @@ struct GeoTag {
 // Where a tagged attitude came from: it decides the convention it is read in.
 enum class AttitudeSource : std::uint8_t {
   none,
-  sensefly_xmp,     // Camera:Roll/Pitch/Yaw of senseFly autopilots: the airframe's, camera fixed nadir
+  sensefly_xmp,     // sensefly:RollAngle/PitchAngle/Heading of senseFly autopilots: the airframe's, camera fixed nadir
   dji_gimbal_xmp,   // drone-dji:GimbalRoll/Pitch/YawDegree: the camera's own
   dji_flight_xmp,   // drone-dji:FlightRoll/Pitch/YawDegree only: the airframe's
 };
