@@ -86,6 +86,7 @@ core::InitResult<ImageFolder> scan_image_folder(const fs::path& dir) {
     return a.capture_time != b.capture_time ? a.capture_time < b.capture_time : a.name < b.name;
   });
   for (auto& f : frames) {
+    // Only the last kept frames can share f's time: search back while the time is the same.
     const auto earlier = std::find_if(folder.frames.rbegin(), folder.frames.rend(),
                                       [&f](const SurveyFrame& kept) { return kept.capture_time != f.capture_time || same_shot(kept, f); });
     if (earlier != folder.frames.rend() && same_shot(*earlier, f)) {
