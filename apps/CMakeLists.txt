@@ -48,6 +48,8 @@ strata_add_module(apps
     src/sim/sim_scenario.cpp
     src/sim/truth_task.cpp
     src/sd_notify.cpp
+    src/survey/survey_pipeline.cpp
+    src/survey/survey_report.cpp
   DEPS strata::rtos_sim strata::mapper strata::sim strata::estimator strata::drivers strata::hal strata::core yaml-cpp)
 target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 
@@ -57,7 +59,7 @@ target_link_libraries(stratad PRIVATE strata::apps)
 add_executable(strata strata/main.cpp strata/commands.cpp strata/cmd_version.cpp strata/cmd_config.cpp
                       strata/cmd_run.cpp strata/cmd_devsim.cpp strata/cmd_probe.cpp strata/cmd_eval.cpp
                       strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_replay.cpp strata/cmd_sim.cpp strata/cmd_tum.cpp strata/run_daemon.cpp strata/cmd_info.cpp strata/cmd_export.cpp strata/cmd_eval_map.cpp
-                      strata/cmd_slam2d.cpp strata/cmd_vio.cpp)
+                      strata/cmd_slam2d.cpp strata/cmd_survey.cpp strata/cmd_vio.cpp)
 target_link_libraries(strata PRIVATE strata::apps strata::estimator strata::mapper)
 
 install(TARGETS stratad strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

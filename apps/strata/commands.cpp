@@ -17,6 +17,7 @@ const std::vector<Command>& commands() {
       {"tum", "write a pose channel of a log as a TUM trajectory (tum LOG --topic /navigation/pose)", cmd_tum},
       {"replay", "run the recorded devices' drivers again from a log's device channels (replay LOG)", cmd_replay},
       {"slam2d", "planar lidar SLAM on a Freiburg-format scan and odometry log, writing a TUM trajectory (slam2d --scans FILE --odom FILE --out TRAJ.tum)", cmd_slam2d},
+      {"survey", "geotagged aerial frames to poses, DSM, orthomosaic, mesh and report (survey --images DIR --out DIR)", cmd_survey},
       {"vio", "the stereo + IMU front end on a EuRoC folder, written as a TUM trajectory (vio --euroc DIR --out TRAJ.tum)", cmd_vio},
       {"info", "channels, rates, gaps and damage of an MCAP log (info LOG [--json])", cmd_info},
   };

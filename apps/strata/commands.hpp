@@ -37,5 +37,6 @@ int cmd_tum(int argc, char** argv);
 int cmd_info(int argc, char** argv);
 int cmd_slam2d(int argc, char** argv);
 int cmd_vio(int argc, char** argv);
+int cmd_survey(int argc, char** argv);
 
 }  // namespace strata::cli

@@ -60,8 +60,8 @@ class Reconstruction final : public IncrementalReconstruction {
   explicit Reconstruction(const ReconstructionConfig& config)
       : config_(config), detector_(config.features, config.max_features) {}
 
-  FrameResult add_frame(const FrameInput& input) override {
-    FrameResult result;
+  PlacementResult add_frame(const FrameInput& input) override {
+    PlacementResult result;
     const std::size_t input_index = inputs_++;
     if (input.grey == nullptr || input.grey->empty() || input.grey->channels != 1 || !input.camera.valid()) {
       result.placement = FramePlacement::no_features;
@@ -251,7 +251,7 @@ class Reconstruction final : public IncrementalReconstruction {
 
   // --- matching ---------------------------------------------------------------------------------
   // Matches against the placed frames [from, to) (all by default), nearest by GNSS first.
-  std::vector<PairLink> verified_links(const Frame& frame, FrameResult& result, std::size_t from = 0,
+  std::vector<PairLink> verified_links(const Frame& frame, PlacementResult& result, std::size_t from = 0,
                                        std::size_t to = SIZE_MAX) const {
     to = std::min(to, frames_.size());
     std::vector<int> candidates;
@@ -299,7 +299,7 @@ class Reconstruction final : public IncrementalReconstruction {
     last_baseline_m_ = scale_m;
   }
 
-  bool bootstrap(Frame frame, const PairLink& link, FrameResult& result) {
+  bool bootstrap(Frame frame, const PairLink& link, PlacementResult& result) {
     const Frame& first = frames_[0];
     // Motion of the new camera in the first camera's coordinates: x_first = R x_new + t, so the new
     // centre sits at t there.
@@ -326,7 +326,7 @@ class Reconstruction final : public IncrementalReconstruction {
     return true;
   }
 
-  bool place(Frame& frame, const std::vector<PairLink>& links, FrameResult& result) {
+  bool place(Frame& frame, const std::vector<PairLink>& links, PlacementResult& result) {
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
     std::vector<char> track_used(tracks_.size(), 0);
@@ -395,7 +395,7 @@ class Reconstruction final : public IncrementalReconstruction {
     return !frame.has_gnss || (centre(f) - frame.gnss_enu_m).norm() <= config_.gnss_gate_m;
   }
 
-  void add_placed(Frame frame, const std::vector<PairLink>& links, FrameResult& result) {
+  void add_placed(Frame frame, const std::vector<PairLink>& links, PlacementResult& result) {
     frames_.push_back(std::move(frame));
     const int f = static_cast<int>(frames_.size()) - 1;
     associate(f, links);
@@ -419,12 +419,12 @@ class Reconstruction final : public IncrementalReconstruction {
     while (!pending_.empty() && fresh_from < frames_.size()) {
       const std::size_t fresh_to = frames_.size();
       for (std::size_t k = 0; k < pending_.size();) {
-        FrameResult probe;
+        PlacementResult probe;
         if (verified_links(pending_[k], probe, fresh_from, fresh_to).empty()) {
           ++k;
           continue;
         }
-        FrameResult r;
+        PlacementResult r;
         const std::vector<PairLink> links = verified_links(pending_[k], r, 0, frames_.size());
         if (links.empty() || !place(pending_[k], links, r)) {
           ++k;

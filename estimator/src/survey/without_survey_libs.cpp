@@ -24,4 +24,8 @@ core::InitResult<SurveyImage> load_survey_image(const SurveyFrame& frame, int) {
   return core::InitError{core::ErrorCode::unsupported, frame.image_path.string() + ": " + kMissing};
 }
 
+core::InitResult<SurveyImage> load_survey_image_at_width(const SurveyFrame& frame, int) {
+  return core::InitError{core::ErrorCode::unsupported, frame.image_path.string() + ": " + kMissing};
+}
+
 }  // namespace strata::estimator::survey

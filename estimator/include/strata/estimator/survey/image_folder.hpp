@@ -77,7 +77,8 @@ struct SurveyImage {
   // Each output pixel is the mean of a downscale × downscale block of stored pixels (the right and
   // bottom remainders are cropped), so pixel-centre coordinates map as u' = (u + 0.5) / k - 0.5 and
   // the focal length in pixels divides by k.
-  int downscale = 1;
+  int downscale = 1;          // 0 after load_survey_image_at_width
+  double scale = 1.0;         // output pixels per stored pixel
   NominalCamera camera;      // the frame's, for the output size
 };
 
@@ -86,5 +87,9 @@ struct SurveyImage {
 // A truncated or undecodable file, or one whose size no longer matches the frame, is an error
 // naming the file.
 core::InitResult<SurveyImage> load_survey_image(const SurveyFrame& frame, int max_width_px = 0);
+// The same, resampled (area average) to exactly width_px wide and the height that keeps the aspect
+// ratio: frames of one camera stored at different sizes (Seneca's first) then share one camera model.
+// Pixel centres map as u' = (u + 0.5) * scale - 0.5; the focal length in pixels scales by `scale`.
+core::InitResult<SurveyImage> load_survey_image_at_width(const SurveyFrame& frame, int width_px);
 
 }  // namespace strata::estimator::survey

@@ -85,7 +85,7 @@ inline bool is_placed(FramePlacement p) {
   return p == FramePlacement::placed_pnp || p == FramePlacement::placed_relative || p == FramePlacement::first_frame;
 }
 
-struct FrameResult {
+struct PlacementResult {
   FramePlacement placement = FramePlacement::no_match;
   std::size_t features = 0;
   std::size_t pairs_tried = 0, pairs_verified = 0;
@@ -118,16 +118,10 @@ struct PlacedFrame {
   bool has_gnss = false;
 };
 
-// A tie point seen in a frame: its pixel there and its world position.
-struct TiePoint {
-  Eigen::Vector2d px = Eigen::Vector2d::Zero();
-  Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();
-};
-
 class IncrementalReconstruction {
  public:
   virtual ~IncrementalReconstruction() = default;
-  virtual FrameResult add_frame(const FrameInput& input) = 0;
+  virtual PlacementResult add_frame(const FrameInput& input) = 0;
   virtual FinishReport finish() = 0;
 
   virtual std::vector<PlacedFrame> placed_frames() const = 0;

@@ -56,6 +56,12 @@ struct SurveyCamera {
   }
 };
 
+// A tie point of a view: where it was measured in the image, and where the bundle adjustment put it.
+struct TiePoint {
+  Eigen::Vector2d px_reference = Eigen::Vector2d::Zero();
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+};
+
 struct PosedView {
   const Image8* grey = nullptr;   // the image the features came from (one channel)
   const Image8* colour = nullptr; // RGB, same size, for texture and orthophoto; may be null
