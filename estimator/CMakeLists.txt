@@ -7,7 +7,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(STRATA_ESTIMATOR_SOURCES "")
 set(STRATA_ESTIMATOR_PRIVATE_DEPS "")
-foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d stereo)
+foreach(part math ins filters fusion geo eval mavlink mapfusion slam2d stereo survey)
   include(src/${part}/sources.cmake)
 endforeach()
 

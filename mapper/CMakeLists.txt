@@ -55,6 +55,7 @@ strata_add_module(mapper
     src/geodetic_anchor.cpp
     src/map_export.cpp
     src/ortho_integration.cpp
+    src/surface_interpolation.cpp
     src/tile.cpp
     src/tile_map.cpp
     src/tile_pool.cpp

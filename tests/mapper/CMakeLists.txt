@@ -1,5 +1,7 @@
 strata_add_test(mapper_grid_test SOURCES grid_geometry_test.cpp ray_traversal_test.cpp elevation_fusion_test.cpp
                 DEPS strata::mapper PORTABLE)
+# The per-frame DSM of the survey pipeline (inverse-distance weighting into the tile map).
+strata_add_test(mapper_surface_test SOURCES surface_interpolation_test.cpp DEPS strata::mapper PORTABLE)
 strata_add_test(mapper_tiles_test SOURCES tile_store_test.cpp tile_pool_test.cpp tile_map_test.cpp ortho_test.cpp map_export_test.cpp
                 DEPS strata::mapper PORTABLE)
 strata_add_benchmark(bench_mapper SOURCES bench_mapper.cpp DEPS strata::mapper strata::sim)

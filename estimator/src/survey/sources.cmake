@@ -1,0 +1,1 @@
+list(APPEND STRATA_ESTIMATOR_SOURCES src/survey/densification.cpp)
