@@ -1,3 +1,8 @@
+# estimator/survey: densification on rendered synthetic ground (no OpenCV needed, so also under qemu).
+strata_add_test(estimator_survey_test
+  SOURCES survey/densification_test.cpp
+  DEPS strata::estimator PORTABLE INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
+
 # estimator/survey: the capture-time and JPEG-structure parsers everywhere (also under qemu); the
 # folder reader on JPEGs written here where the build has exiv2 and OpenCV; and the real Seneca
 # survey (../shared/data/seneca) against its image_index.csv where that folder exists.

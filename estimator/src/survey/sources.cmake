@@ -1,11 +1,13 @@
-# estimator/survey: the aerial survey's input and pose stages (docs/survey.md).
-#  - Pure C++/Eigen, built everywhere: the capture-time and JPEG-structure parsers, the georeference.
+# estimator/survey: the aerial survey's input, pose and densification stages (docs/survey.md).
+#  - Pure C++/Eigen, built everywhere: the capture-time and JPEG-structure parsers, densification,
+#    the georeference.
 #  - Input (tags and pixels): exiv2 and OpenCV.
 #  - Reconstruction (features, RANSAC, PnP, bundle adjustment): OpenCV and Ceres.
 # All three libraries are optional, as OpenCV is for stereo/: the aarch64 cross build has none, and
 # there every call says what the build lacks.
 list(APPEND STRATA_ESTIMATOR_SOURCES
   src/survey/capture_time.cpp
+  src/survey/densification.cpp
   src/survey/frame_problem.cpp
   src/survey/georeference.cpp
   src/survey/jpeg_structure.cpp
