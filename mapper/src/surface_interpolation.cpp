@@ -96,15 +96,18 @@ void SurfaceInterpolator::index_points(const SurfacePointsView& points) {
 }
 
 bool SurfaceInterpolator::estimate(double x_m, double y_m, SurfaceEstimate& out) const {
-  if (bucket_cols_ == 0) return false;
+  if (bucket_cols_ == 0 || !std::isfinite(x_m) || !std::isfinite(y_m)) return false;
   const double radius = config_.search_radius_m;
   const double bx_lo = std::floor((x_m - radius - bucket_x0_m_) / bucket_edge_m_);
   const double bx_hi = std::floor((x_m + radius - bucket_x0_m_) / bucket_edge_m_);
   const double by_lo = std::floor((y_m - radius - bucket_y0_m_) / bucket_edge_m_);
   const double by_hi = std::floor((y_m + radius - bucket_y0_m_) / bucket_edge_m_);
   if (bx_hi < 0.0 || by_hi < 0.0 || bx_lo >= bucket_cols_ || by_lo >= bucket_rows_) return false;
-  const int col_lo = std::max(static_cast<int>(bx_lo), 0), col_hi = std::min(static_cast<int>(bx_hi), bucket_cols_ - 1);
-  const int row_lo = std::max(static_cast<int>(by_lo), 0), row_hi = std::min(static_cast<int>(by_hi), bucket_rows_ - 1);
+  // Clamped before the conversion: a query far off the footprint must not overflow an int.
+  const int col_lo = static_cast<int>(std::max(bx_lo, 0.0));
+  const int col_hi = static_cast<int>(std::min(bx_hi, static_cast<double>(bucket_cols_ - 1)));
+  const int row_lo = static_cast<int>(std::max(by_lo, 0.0));
+  const int row_hi = static_cast<int>(std::min(by_hi, static_cast<double>(bucket_rows_ - 1)));
 
   // The k nearest within the radius, sorted by squared distance.
   std::array<std::pair<double, int>, kMaxSurfaceNeighbours> nearest{};

@@ -152,6 +152,8 @@ TEST(SurfaceInterpolation, NoExtrapolationBeyondTheMaxDistance) {
   SurfaceEstimate e;
   EXPECT_FALSE(idw.estimate(5.0, 5.0, e));   // 1.5 m from the nearest point
   EXPECT_FALSE(idw.estimate(11.5, 5.0, e));  // outside the footprint
+  EXPECT_FALSE(idw.estimate(-4.0e12, 3.0e12, e));
+  EXPECT_FALSE(idw.estimate(std::numeric_limits<double>::quiet_NaN(), 5.0, e));
   EXPECT_TRUE(idw.estimate(3.9, 5.0, e));    // 0.9 m from the hole's edge
   EXPECT_GT(idw.counts().cells_empty, 0u);
   EXPECT_EQ(idw.counts().cells_interpolated + idw.counts().cells_empty,
