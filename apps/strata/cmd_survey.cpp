@@ -44,7 +44,7 @@ bool positive_number(const char* text, double& out) {
 
 int cmd_survey(int argc, char** argv) {
   apps::SurveyOptions options;
-  for (int i = 1; i < argc; ++i) {
+  for (int i = 0; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
     double value = 0.0;

@@ -170,7 +170,7 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   const std::vector<sv::SurveyFrame>& frames = folder.frames;
   // The map frame: ENU at the first frame's fix (its height as tagged: the datum is kept as it is).
   const sv::GeoTag& origin_tag = frames.front().gps;
-  STRATA_TRY(enu, estimator::LocalGeodeticFrame::create({origin_tag.latitude_deg, origin_tag.longitude_deg, origin_tag.altitude_m}));
+  STRATA_TRY(enu, estimator::geo::LocalGeodeticFrame::create({origin_tag.latitude_deg, origin_tag.longitude_deg, origin_tag.altitude_m}));
 
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
@@ -262,14 +262,19 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   map_config.grid = grid;
   map_config.pool.byte_budget = options.map_budget_mib << 20;
   map_config.ortho.max_footprint_m = 2.0 * footprint_radius_m;
+  // Where no DSM cell is known yet, frames drape onto the median ground height, so the orthomosaic
+  // covers every placed frame's footprint (docs/survey.md says where that is flat-ground accurate).
+  map_config.ortho.ground_height_m = ground_z;
   STRATA_TRY(map, mapper::TileMap::create(map_config, *store));
 
   sv::DensificationConfig dense_config;
   if (!options.grid_points) dense_config.max_grid_points = 0;
   sv::Densifier densifier(dense_config);
   mapper::SurfaceInterpolationConfig surface_config;
-  surface_config.search_radius_m = 40.0 * report.gsd_m;
-  surface_config.max_distance_m = 20.0 * report.gsd_m;
+  // Farmland gives dense points in patches (bare soil and crop rows defeat the matcher): the surface
+  // bridges up to max_distance_m between them, where fields are flat, rather than leaving holes.
+  surface_config.search_radius_m = options.surface_bridge_m;
+  surface_config.max_distance_m = options.surface_bridge_m;
   mapper::SurfaceInterpolator surface(surface_config, grid);
   std::vector<sv::DensePoint> cloud;
   std::vector<double> xs, ys, zs, vs;

@@ -19,18 +19,23 @@ cv::Ptr<cv::Feature2D> make_detector(stereo::FeatureKind kind, std::size_t max_f
   return cv::SIFT::create(n);
 }
 
-// k = 2 nearest neighbours of every query descriptor: FLANN kd-trees for float descriptors, LSH-free
-// brute force with Hamming distance for binary ones.
-void knn2(const cv::Mat& query, const cv::Mat& train, bool binary, std::vector<std::vector<cv::DMatch>>& out) {
+// k = 2 nearest neighbours of every query descriptor in train's index: FLANN kd-trees for float
+// descriptors (32 checks: the ratio test needs the second neighbour only roughly), brute force with
+// Hamming distance for binary ones.
+void knn2(const cv::Mat& query, const FrameFeatures& train, std::vector<std::vector<cv::DMatch>>& out) {
   out.clear();
-  if (query.rows < 2 || train.rows < 2) return;
-  if (binary) {
-    cv::BFMatcher matcher(cv::NORM_HAMMING);
-    matcher.knnMatch(query, train, out, 2);
-  } else {
-    cv::FlannBasedMatcher matcher(cv::makePtr<cv::flann::KDTreeIndexParams>(4), cv::makePtr<cv::flann::SearchParams>(64));
-    matcher.knnMatch(query, train, out, 2);
+  if (query.rows < 2 || train.descriptors.rows < 2) return;
+  if (!train.index) {
+    if (train.binary) {
+      train.index = cv::makePtr<cv::BFMatcher>(cv::NORM_HAMMING);
+    } else {
+      train.index = cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::KDTreeIndexParams>(4),
+                                                       cv::makePtr<cv::flann::SearchParams>(32));
+    }
+    train.index->add(std::vector<cv::Mat>{train.descriptors});
+    train.index->train();
   }
+  train.index->knnMatch(query, out, 2);
 }
 
 struct MotionCandidate {
@@ -52,10 +57,10 @@ Eigen::Vector3d to_eigen_vector(const cv::Mat& t) { return {t.at<double>(0), t.a
 std::size_t count_in_front(const FrameFeatures& a, const FrameFeatures& b, const std::vector<FeatureMatch>& matches,
                            const MotionCandidate& motion) {
   std::size_t n = 0;
+  const Eigen::Vector3d centre_b = -motion.R.transpose() * motion.t;  // camera b's centre in a's frame
   for (const FeatureMatch& m : matches) {
     const Eigen::Vector3d ra = a.normalised[static_cast<std::size_t>(m.a)].homogeneous();
     const Eigen::Vector3d rb = motion.R.transpose() * b.normalised[static_cast<std::size_t>(m.b)].homogeneous();
-    const Eigen::Vector3d centre_b = -motion.R.transpose() * motion.t;  // camera b's centre in a's frame
     // Depths s, u along both rays that minimise |s ra - (centre_b + u rb)|.
     Eigen::Matrix2d A;
     A << ra.dot(ra), -ra.dot(rb), ra.dot(rb), -rb.dot(rb);
@@ -95,20 +100,22 @@ void FeatureDetector::detect(const Image8& grey, const SurveyCamera& camera, Fra
 }
 
 std::vector<FeatureMatch> match_features(const FrameFeatures& a, const FrameFeatures& b, double ratio) {
-  std::vector<std::vector<cv::DMatch>> ab, ba;
-  knn2(a.descriptors, b.descriptors, a.binary, ab);
-  knn2(b.descriptors, a.descriptors, a.binary, ba);
+  std::vector<std::vector<cv::DMatch>> ab;
+  knn2(a.descriptors, b, ab);
+  // One to one: a feature of b claimed by several of a keeps the closest.
   std::vector<int> best_a_of_b(static_cast<std::size_t>(b.descriptors.rows), -1);
-  for (const auto& m : ba) {
-    if (m.size() == 2 && m[0].distance < static_cast<float>(ratio) * m[1].distance) {
-      best_a_of_b[static_cast<std::size_t>(m[0].queryIdx)] = m[0].trainIdx;
+  std::vector<float> best_distance(static_cast<std::size_t>(b.descriptors.rows), INFINITY);
+  for (const auto& m : ab) {
+    if (m.size() != 2 || !(m[0].distance < static_cast<float>(ratio) * m[1].distance)) continue;
+    const std::size_t j = static_cast<std::size_t>(m[0].trainIdx);
+    if (m[0].distance < best_distance[j]) {
+      best_distance[j] = m[0].distance;
+      best_a_of_b[j] = m[0].queryIdx;
     }
   }
   std::vector<FeatureMatch> out;
-  for (const auto& m : ab) {
-    if (m.size() != 2 || !(m[0].distance < static_cast<float>(ratio) * m[1].distance)) continue;
-    if (best_a_of_b[static_cast<std::size_t>(m[0].trainIdx)] != m[0].queryIdx) continue;
-    out.push_back({m[0].queryIdx, m[0].trainIdx});
+  for (std::size_t j = 0; j < best_a_of_b.size(); ++j) {
+    if (best_a_of_b[j] >= 0) out.push_back({best_a_of_b[j], static_cast<int>(j)});
   }
   return out;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Features of one survey image and the verified matches between two (OpenCV inside the survey part):
 // detection (SIFT, ORB or AKAZE, the strongest max_features kept), nearest-neighbour matching with
-// Lowe's ratio test, made mutual, and geometric verification by RANSAC on the essential matrix of
+// Lowe's ratio test, one to one, and geometric verification by RANSAC on the essential matrix of
 // the undistorted points (000_… §II.B uses a homography; farmland is close to a plane, where the
 // five-point essential matrix still holds, and a homography would also accept the wrong motion of a
 // parallax-free pair). Both counts are kept: a pair that fits a homography far better than its
@@ -23,6 +23,9 @@ struct FrameFeatures {
   std::vector<Eigen::Vector2d> normalised;  // undistorted (x/z, y/z)
   cv::Mat descriptors;
   bool binary = false;
+  // The search structure over the descriptors, built the first time the frame is matched against:
+  // a placed frame is matched by many later ones.
+  mutable cv::Ptr<cv::DescriptorMatcher> index;
 };
 
 class FeatureDetector {
@@ -49,7 +52,7 @@ struct PairVerification {
   Eigen::Vector3d t_b_a = Eigen::Vector3d::Zero();      // unit length
 };
 
-// Putative matches a -> b by ratio test, kept only when mutual.
+// Putative matches a -> b by ratio test against b's index; each feature of b keeps only its best.
 std::vector<FeatureMatch> match_features(const FrameFeatures& a, const FrameFeatures& b, double ratio);
 
 // RANSAC on the essential matrix of the undistorted points; threshold in pixels of focal f_px.

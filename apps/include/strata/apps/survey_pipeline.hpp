@@ -22,6 +22,7 @@ struct SurveyOptions {
   double realtime_fps = 0.0;     // > 0: frames are released at this rate (as a camera would give them)
   int work_width_px = 900;       // every stage works on frames resampled to this width
   bool grid_points = true;       // densification's grid points (000_… §III); false: tie points only
+  double surface_bridge_m = 10.0;  // the per-frame DSM interpolates across gaps up to this wide
   std::size_t map_budget_mib = 256;
   estimator::survey::ReconstructionConfig reconstruction;
 };
