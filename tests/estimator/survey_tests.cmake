@@ -1,6 +1,7 @@
-# estimator/survey: densification on rendered synthetic ground (no OpenCV needed, so also under qemu).
+# estimator/survey: densification on rendered synthetic ground and the georeference (no OpenCV needed,
+# so also under qemu).
 strata_add_test(estimator_survey_test
-  SOURCES survey/densification_test.cpp
+  SOURCES survey/densification_test.cpp survey/georeference_test.cpp
   DEPS strata::estimator PORTABLE INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
 
 # estimator/survey: the capture-time and JPEG-structure parsers everywhere (also under qemu); the
@@ -22,4 +23,12 @@ if(estimator_has_survey)
       DEPS strata::estimator PkgConfig::EXIV2 INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/survey
       DEFINITIONS STRATA_SENECA="${seneca}")
   endif()
+endif()
+
+# The pose stage on rendered ground (OpenCV and Ceres).
+get_property(estimator_has_reconstruction GLOBAL PROPERTY STRATA_ESTIMATOR_HAS_SURVEY_RECONSTRUCTION)
+if(estimator_has_reconstruction)
+  strata_add_test(estimator_survey_reconstruction_test
+    SOURCES survey/reconstruction_test.cpp
+    DEPS strata::estimator INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
