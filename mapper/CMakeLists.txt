@@ -32,6 +32,7 @@ if(TARGET GDAL::GDAL)
     src/export/geotiff_export.cpp
     src/export/png_encoder.cpp
     src/export/texture_png.cpp
+    src/export/thumbnail_export.cpp
     src/export/web_tile_pyramid.cpp
     src/export/xyz_tiles_export.cpp)
   list(APPEND strata_mapper_export_deps GDAL::GDAL)

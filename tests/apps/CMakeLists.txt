@@ -40,3 +40,15 @@ include(record_tests.cmake)
 include(replay_tests.cmake)
 include(mapping_tests.cmake)
 include(eval_map_tests.cmake)
+
+# strata survey on six real Seneca frames with three broken files among them (where the data is).
+set(seneca ${PROJECT_SOURCE_DIR}/../shared/data/seneca)
+get_property(estimator_has_survey GLOBAL PROPERTY STRATA_ESTIMATOR_HAS_SURVEY)
+get_property(estimator_has_reconstruction GLOBAL PROPERTY STRATA_ESTIMATOR_HAS_SURVEY_RECONSTRUCTION)
+if(NOT STRATA_TEST_ONLY_LABELS AND estimator_has_survey AND estimator_has_reconstruction AND EXISTS ${seneca}/images)
+  find_program(STRATA_GDAL_TRANSLATE gdal_translate)
+  add_test(NAME strata_survey_seneca_subset
+           COMMAND ${CMAKE_COMMAND} "-DSTRATA=$<TARGET_FILE:strata>" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/survey_work
+                   -DDATA=${seneca} -DGDAL_TRANSLATE=${STRATA_GDAL_TRANSLATE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/survey/strata_survey_seneca.cmake)
+endif()

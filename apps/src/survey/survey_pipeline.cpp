@@ -107,6 +107,7 @@ void measure_seams(const sv::IncrementalReconstruction& reconstruction, const st
   const sv::SurveyCamera camera = reconstruction.camera();
   double sum2 = 0.0;
   std::size_t n = 0;
+  std::vector<double> distances_m;
   for (const sv::PlacedFrame& frame : placed) {
     for (const sv::TiePoint& tie : reconstruction.tie_points(frame.input_index)) {
       const Eigen::Vector2d xy = camera.undistort(tie.px_reference);
@@ -115,12 +116,19 @@ void measure_seams(const sv::IncrementalReconstruction& reconstruction, const st
       if (std::abs(ray_world.z()) < 1e-6) continue;
       const double s = (tie.p_world.z() - c.z()) / ray_world.z();
       if (!(s > 0.0)) continue;
-      sum2 += (c + s * ray_world - tie.p_world).head<2>().squaredNorm();
+      const double d2 = (c + s * ray_world - tie.p_world).head<2>().squaredNorm();
+      sum2 += d2;
+      distances_m.push_back(std::sqrt(d2));
       ++n;
     }
   }
   report.seam_samples = n;
   report.seam_rms_m = n == 0 ? 0.0 : std::sqrt(sum2 / static_cast<double>(n));
+  if (n > 0) {
+    std::sort(distances_m.begin(), distances_m.end());
+    report.seam_median_m = distances_m[n / 2];
+    report.seam_p95_m = distances_m[n * 95 / 100];
+  }
 }
 
 core::InitStatus write_cloud_ply(const std::filesystem::path& path, const std::vector<sv::DensePoint>& points) {
@@ -213,6 +221,7 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
                  frames[i].name.c_str(), sv::to_string(placed.placement), placed.features, placed.pairs_verified,
                  placed.pairs_tried, placed.new_points, placed.late_placed > 0 ? ", placed earlier frames too" : "",
                  placed.message.empty() ? "" : (": " + placed.message).c_str());
+    std::fflush(log);
   }
 
   const Clock::time_point t_final = Clock::now();
@@ -237,12 +246,13 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   const sv::SurveyCamera camera = reconstruction->camera();
   std::vector<double> heights_above_ground;
   const std::vector<Eigen::Vector3d> sparse = reconstruction->points();
-  double ground_z = 0.0;
+  double ground_z = 0.0, relief_m = 0.0;  // the median tie point height, and the 2nd-98th percentile span
   {
     std::vector<double> z;
     for (const Eigen::Vector3d& p : sparse) z.push_back(p.z());
-    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+    std::sort(z.begin(), z.end());
     ground_z = z[z.size() / 2];
+    relief_m = z[z.size() * 98 / 100] - z[z.size() * 2 / 100];
   }
   for (const sv::PlacedFrame& p : placed) heights_above_ground.push_back(p.T_world_camera.translation().z() - ground_z);
   std::nth_element(heights_above_ground.begin(), heights_above_ground.begin() + static_cast<std::ptrdiff_t>(heights_above_ground.size() / 2),
@@ -262,6 +272,9 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   map_config.grid = grid;
   map_config.pool.byte_budget = options.map_budget_mib << 20;
   map_config.ortho.max_footprint_m = 2.0 * footprint_radius_m;
+  // The footprint search and the occlusion march span the terrain's relief: what the tie points show,
+  // with margin, rather than the mapper's mountain-proof default.
+  map_config.ortho.terrain_relief_m = std::max(10.0, 3.0 * relief_m);
   // Where no DSM cell is known yet, frames drape onto the median ground height, so the orthomosaic
   // covers every placed frame's footprint (docs/survey.md says where that is flat-ground accurate).
   map_config.ortho.ground_height_m = ground_z;
@@ -330,6 +343,7 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   report.time.dense_s = seconds_since(t_dense);
   std::fprintf(log, "survey: %zu dense points (%zu grid, %zu tie), DSM at %.2f m\n", report.dense_points, report.dense_grid_points,
                report.dense_tie_points, report.gsd_m);
+  std::fflush(log);
 
   const Clock::time_point t_ortho = Clock::now();
   const mapper::PinholeCamera pinhole = pinhole_of(camera);

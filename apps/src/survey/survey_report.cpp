@@ -41,7 +41,8 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
       << ", \"k2\": " << number(r.pose.camera.k2, 5) << ", \"width_px\": " << r.pose.camera.width_px << "},\n";
     j << "  \"gnss_residual_m\": {\"rms_horizontal\": " << number(r.pose.gnss_rms_horizontal_m) << ", \"rms_vertical\": "
       << number(r.pose.gnss_rms_vertical_m) << ", \"max_horizontal\": " << number(r.pose.gnss_max_horizontal_m) << "},\n";
-    j << "  \"seam_rms_m\": " << number(r.seam_rms_m) << ",\n  \"seam_samples\": " << r.seam_samples << ",\n";
+    j << "  \"seam_m\": {\"rms\": " << number(r.seam_rms_m) << ", \"median\": " << number(r.seam_median_m) << ", \"p95\": "
+      << number(r.seam_p95_m) << ", \"rays\": " << r.seam_samples << "},\n";
     j << "  \"dense_points\": " << r.dense_points << ",\n  \"dense_grid_points\": " << r.dense_grid_points
       << ",\n  \"dense_tie_points\": " << r.dense_tie_points << ",\n";
     j << "  \"dsm_cells_fed\": " << r.dsm_cells << ",\n  \"ortho_cells_written\": " << r.ortho_cells << ",\n";
@@ -71,7 +72,8 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     << number(r.pose.camera.k2, 4) << " |\n";
   m << "| camera centres vs GNSS tags | " << number(r.pose.gnss_rms_horizontal_m, 2) << " m horizontal RMS (max "
     << number(r.pose.gnss_max_horizontal_m, 2) << " m), " << number(r.pose.gnss_rms_vertical_m, 2) << " m vertical RMS |\n";
-  m << "| misalignment at seams (ground) | " << number(r.seam_rms_m, 3) << " m RMS over " << r.seam_samples << " rays |\n";
+  m << "| misalignment at seams (ground) | " << number(r.seam_rms_m, 3) << " m RMS, median " << number(r.seam_median_m, 3)
+    << " m, 95 % within " << number(r.seam_p95_m, 3) << " m, over " << r.seam_samples << " rays |\n";
   m << "| dense points (grid / tie) | " << r.dense_points << " (" << r.dense_grid_points << " / " << r.dense_tie_points << ") |\n";
   m << "| DSM / orthophoto cells | " << r.dsm_cells << " / " << r.ortho_cells << " at " << number(r.gsd_m, 2) << " m, EPSG:" << r.epsg << " |\n";
   m << "\n## Time per stage (s)\n\n| input | pose | final adjustment | dense + DSM | ortho | export | total | last frame to exports |\n"

@@ -322,6 +322,7 @@ class Reconstruction final : public IncrementalReconstruction {
       return false;
     }
     result.window_rms_px = adjust_window();
+    update_ground();
     result.placement = FramePlacement::placed_relative;
     return true;
   }
@@ -401,6 +402,7 @@ class Reconstruction final : public IncrementalReconstruction {
     associate(f, links);
     result.new_points = triangulate_new(f);
     result.window_rms_px = adjust_window();
+    update_ground();
   }
 
   // A frame that matched nothing may still match a frame placed after it (a low-texture frame and
@@ -508,12 +510,38 @@ class Reconstruction final : public IncrementalReconstruction {
         return reprojection_px(static_cast<std::size_t>(o.frame), best_p,
                                frames_[static_cast<std::size_t>(o.frame)].features.px[static_cast<std::size_t>(o.feature)]) <= config_.max_reprojection_px;
       });
-      if (!consistent) continue;
+      if (!consistent || !plausible_point(t, best_p)) continue;
       points_.push_back({best_p.x(), best_p.y(), best_p.z()});
       t.point = static_cast<int>(points_.size()) - 1;
       ++added;
     }
     return added;
+  }
+
+  // A point of the ground lies below every camera that sees it, at no more than max_depth_ratio
+  // times that camera's height above the ground: a narrow-angle pair can put a mismatch hundreds of
+  // metres deep while reprojecting within a few pixels. (Until the ground is known, anything goes.)
+  bool plausible_point(const Track& t, const Eigen::Vector3d& p) const {
+    if (!ground_known_) return true;
+    return std::all_of(t.observations.begin(), t.observations.end(), [&](const Observation& o) {
+      const std::size_t f = static_cast<std::size_t>(o.frame);
+      const double height_m = centre(f).z() - ground_z_m_;
+      const double depth_m = (R_camera_world(f) * (p - centre(f))).z();
+      return p.z() < centre(f).z() && height_m > 0.0 && depth_m <= config_.max_depth_ratio * height_m;
+    });
+  }
+
+  // The ground height: the median height of the points, refreshed every few frames.
+  void update_ground() {
+    if (points_.empty() || (ground_known_ && frames_.size() % 8 != 0)) return;
+    std::vector<double> z;
+    for (const Track& t : tracks_) {
+      if (t.point >= 0) z.push_back(points_[static_cast<std::size_t>(t.point)][2]);
+    }
+    if (z.size() < config_.min_pnp_points) return;
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+    ground_z_m_ = z[z.size() / 2];
+    ground_known_ = true;
   }
 
   // --- adjustment -------------------------------------------------------------------------------
@@ -566,7 +594,8 @@ class Reconstruction final : public IncrementalReconstruction {
         return outlier;
       });
       t.observations.erase(keep_end, t.observations.end());
-      if (t.observations.size() < 2) t.point = -1;  // its storage stays: points are never renumbered
+      // Its storage stays: points are never renumbered.
+      if (t.observations.size() < 2 || !plausible_point(t, p)) t.point = -1;
     }
   }
 
@@ -621,6 +650,8 @@ class Reconstruction final : public IncrementalReconstruction {
   std::vector<Frame> pending_;
   double last_baseline_m_ = 1.0;
   bool georeference_fixed_ = false;
+  bool ground_known_ = false;
+  double ground_z_m_ = 0.0;
   GeoreferenceFit georeference_;
 };
 

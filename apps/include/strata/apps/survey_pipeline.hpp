@@ -45,6 +45,7 @@ struct SurveyReport {
   std::vector<std::string> skipped;         // "<file>: why", input and pose stage alike
   estimator::survey::FinishReport pose;
   double seam_rms_m = 0.0;                  // ground misalignment between overlapping frames' rays
+  double seam_median_m = 0.0, seam_p95_m = 0.0;
   std::size_t seam_samples = 0;
   std::size_t dense_points = 0;
   std::size_t dense_grid_points = 0, dense_tie_points = 0;

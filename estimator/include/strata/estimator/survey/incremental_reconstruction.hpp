@@ -50,6 +50,7 @@ struct ReconstructionConfig {
   std::size_t min_pnp_points = 20;
   double max_reprojection_px = 4.0;      // an observation farther off is an outlier
   double min_triangulation_deg = 2.0;
+  double max_depth_ratio = 3.0;          // a point deeper than this times the camera's height is a mismatch
   std::size_t window_frames = 8;
   double gnss_sigma_horizontal_m = 3.0;  // consumer GNSS
   double gnss_sigma_vertical_m = 5.0;
