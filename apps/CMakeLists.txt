@@ -48,6 +48,8 @@ strata_add_module(apps
     src/sim/sim_scenario.cpp
     src/sim/truth_task.cpp
     src/sd_notify.cpp
+    src/survey/survey_image_cache.cpp
+    src/survey/survey_map_builder.cpp
     src/survey/survey_pipeline.cpp
     src/survey/survey_report.cpp
   DEPS strata::rtos_sim strata::mapper strata::sim strata::estimator strata::drivers strata::hal strata::core yaml-cpp)

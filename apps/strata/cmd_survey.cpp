@@ -18,7 +18,8 @@ namespace sv = estimator::survey;
 int usage(FILE* out) {
   std::fputs(
       "usage: strata survey --images DIR --out DIR [--gsd M] [--realtime FPS] [--features sift|orb|akaze]\n"
-      "                     [--georeference refined|fixed] [--width PX] [--no-grid-points] [--max-features N]\n"
+      "                     [--georeference refined|fixed] [--width PX] [--no-grid-points] [--remap]\n"
+      "                     [--max-features N]\n"
       "Places every geotagged frame of DIR (EXIF GPS, focal length and sensor size; senseFly or DJI XMP\n"
       "attitude), densifies it, and writes into --out: dsm.tif and ortho.tif (Cloud-Optimized GeoTIFF, UTM),\n"
       "tiles/ (XYZ web tiles), mesh.obj with its texture, cloud.ply, trajectory.tum, report.md and report.json.\n"
@@ -28,6 +29,7 @@ int usage(FILE* out) {
       "  --georeference    refined (GNSS in every adjustment, default) or fixed (one Umeyama fit, then visual)\n"
       "  --width           every stage works on frames resampled to this width (default 900)\n"
       "  --no-grid-points  densify with the tie points only (the VSLAM paper's comparison)\n"
+      "  --remap           map every frame after the final adjustment, not each as the window leaves it\n"
       "  --max-features    per frame (default 6000)\n"
       "See docs/survey.md.\n",
       out);
@@ -51,6 +53,8 @@ int cmd_survey(int argc, char** argv) {
     if (arg == "-h" || arg == "--help") return usage(stdout);
     if (arg == "--no-grid-points") {
       options.grid_points = false;
+    } else if (arg == "--remap") {
+      options.remap = true;
     } else if (arg == "--images" && has_value) {
       options.images_dir = argv[++i];
     } else if (arg == "--out" && has_value) {

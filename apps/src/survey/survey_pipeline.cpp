@@ -4,18 +4,18 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <thread>
+#include <tuple>
 
 #include "strata/apps/map_exports.hpp"
 #include "strata/estimator/eval/tum_trajectory.hpp"
 #include "strata/estimator/geo/local_geodetic_frame.hpp"
-#include "strata/estimator/survey/densification.hpp"
 #include "strata/estimator/survey/image_folder.hpp"
-#include "strata/mapper/surface_interpolation.hpp"
-#include "strata/mapper/tile_map.hpp"
+#include "strata/mapper/export/thumbnail_export.hpp"
 #include "strata/mapper/tile_store.hpp"
+#include "survey_image_cache.hpp"
+#include "survey_map_builder.hpp"
 
 namespace strata::apps {
 
@@ -26,46 +26,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Frames are read again by the dense and ortho stages: the last few stay decoded.
-class ImageCache {
- public:
-  ImageCache(const std::vector<sv::SurveyFrame>& frames, int width_px, std::size_t capacity)
-      : frames_(frames), width_px_(width_px), capacity_(capacity) {}
-
-  const sv::SurveyImage* get(std::size_t index, std::string& error) {
-    const auto it = images_.find(index);
-    if (it != images_.end()) {
-      it->second.last_use = ++uses_;
-      return &it->second.image;
-    }
-    auto loaded = sv::load_survey_image_at_width(frames_[index], width_px_);
-    if (!loaded.ok()) {
-      error = loaded.error().message;
-      return nullptr;
-    }
-    if (images_.size() >= capacity_) {
-      const auto oldest = std::min_element(images_.begin(), images_.end(),
-                                           [](const auto& a, const auto& b) { return a.second.last_use < b.second.last_use; });
-      images_.erase(oldest);
-    }
-    Entry& e = images_[index];
-    e.image = std::move(loaded.value());
-    e.last_use = ++uses_;
-    return &e.image;
-  }
-
- private:
-  struct Entry {
-    sv::SurveyImage image;
-    std::uint64_t last_use = 0;
-  };
-  const std::vector<sv::SurveyFrame>& frames_;
-  int width_px_;
-  std::size_t capacity_;
-  std::map<std::size_t, Entry> images_;
-  std::uint64_t uses_ = 0;
-};
-
 sv::SurveyCamera nominal_camera(const sv::SurveyImage& image) {
   sv::SurveyCamera c;
   c.width_px = image.grey.width;
@@ -74,29 +34,6 @@ sv::SurveyCamera nominal_camera(const sv::SurveyImage& image) {
   c.cx_px = (c.width_px - 1) / 2.0;
   c.cy_px = (c.height_px - 1) / 2.0;
   return c;
-}
-
-mapper::PinholeCamera pinhole_of(const sv::SurveyCamera& c) {
-  mapper::PinholeCamera p;
-  p.width_px = c.width_px;
-  p.height_px = c.height_px;
-  p.fx = p.fy = c.f_px;
-  p.cx = c.cx_px;
-  p.cy = c.cy_px;
-  p.k1 = c.k1;
-  p.k2 = c.k2;
-  return p;
-}
-
-// Brings the tiles within radius_m of (x, y) into memory before a frame's data lands on them.
-void make_resident(mapper::TileMap& map, double x_m, double y_m, double radius_m) {
-  map.prefetch_around(x_m, y_m, radius_m);
-  mapper::TilePool& pool = map.pool();
-  pool.poll();
-  while (!pool.idle()) {
-    pool.service_io(16);
-    pool.poll();
-  }
 }
 
 // The ground misalignment between frames at their shared points: every observing ray of a tie point
@@ -184,10 +121,33 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) return core::InitError{core::ErrorCode::io_error, options.out_dir.string() + ": cannot create: " + ec.message()};
 
-  // --- pose stage: frames one at a time, paced when asked ---------------------------------------
+  // --- pose stage: frames one at a time, paced when asked; frames mapped as the window leaves them -
   STRATA_TRY(reconstruction, sv::create_reconstruction(options.reconstruction));
-  ImageCache cache(frames, options.work_width_px, 12);
-  std::vector<bool> read_ok(frames.size(), false);
+  SurveyImageCache cache(frames, options.work_width_px, 16);
+  const mapper::GeodeticAnchor anchor{origin_tag.latitude_deg, origin_tag.longitude_deg, origin_tag.altitude_m};
+  const std::filesystem::path map_dir = options.out_dir / "map";
+  std::unique_ptr<SurveyMapBuilder> builder;
+  std::vector<bool> read_ok(frames.size(), false), mapped(frames.size(), false);
+  std::vector<Eigen::Vector3d> mapped_centre(frames.size(), Eigen::Vector3d::Zero());
+  // A frame is mapped once this many frames were placed after it: the window no longer moves it.
+  const std::size_t settle_frames = options.reconstruction.window_frames;
+  const auto map_settled = [&](bool all) -> core::InitStatus {
+    const std::vector<sv::PlacedFrame> placed = reconstruction->placed_frames();
+    if (!builder) {
+      SurveyMapSettings settings;
+      if (placed.size() <= settle_frames || !survey_map_settings(*reconstruction, options, settings)) return core::Ok{};
+      STRATA_TRY(created, SurveyMapBuilder::create(options, settings, anchor, map_dir));
+      builder = std::move(created);
+    }
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      const std::size_t i = placed[k].input_index;
+      if (mapped[i] || (!all && k + settle_frames >= placed.size())) continue;
+      builder->map_frame(placed[k], placed, *reconstruction, cache, frames[i].capture_time);
+      mapped[i] = true;
+      mapped_centre[i] = placed[k].T_world_camera.translation();
+    }
+    return core::Ok{};
+  };
   const Clock::time_point t_flight = Clock::now();
   Clock::time_point t_last_frame = t_flight;
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -222,7 +182,9 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
                  placed.pairs_tried, placed.new_points, placed.late_placed > 0 ? ", placed earlier frames too" : "",
                  placed.message.empty() ? "" : (": " + placed.message).c_str());
     std::fflush(log);
+    if (!options.remap) STRATA_CHECK(map_settled(false));
   }
+  report.mapped_in_flight = static_cast<std::size_t>(std::count(mapped.begin(), mapped.end(), true));
 
   const Clock::time_point t_final = Clock::now();
   report.pose = reconstruction->finish();
@@ -232,7 +194,12 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   if (placed.empty()) return core::InitError{core::ErrorCode::not_found, options.images_dir.string() + ": no frame could be placed"};
   {
     std::vector<bool> is_placed(frames.size(), false);
-    for (const sv::PlacedFrame& p : placed) is_placed[p.input_index] = true;
+    double shift2 = 0.0;
+    for (const sv::PlacedFrame& p : placed) {
+      is_placed[p.input_index] = true;
+      if (mapped[p.input_index]) shift2 += (p.T_world_camera.translation() - mapped_centre[p.input_index]).squaredNorm();
+    }
+    if (report.mapped_in_flight > 0) report.in_flight_shift_rms_m = std::sqrt(shift2 / static_cast<double>(report.mapped_in_flight));
     for (std::size_t i = 0; i < frames.size(); ++i) {
       if (read_ok[i] && !is_placed[i]) report.skipped.push_back(frames[i].name + ": matched no placed frame; left out");
     }
@@ -242,134 +209,41 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
                report.pose.gnss_rms_vertical_m);
   measure_seams(*reconstruction, placed, report);
 
-  // --- map: DSM per frame, then orthophoto ----------------------------------------------------------
-  const sv::SurveyCamera camera = reconstruction->camera();
-  std::vector<double> heights_above_ground;
-  const std::vector<Eigen::Vector3d> sparse = reconstruction->points();
-  double ground_z = 0.0, relief_m = 0.0;  // the median tie point height, and the 2nd-98th percentile span
-  {
-    std::vector<double> z;
-    for (const Eigen::Vector3d& p : sparse) z.push_back(p.z());
-    std::sort(z.begin(), z.end());
-    ground_z = z[z.size() / 2];
-    relief_m = z[z.size() * 98 / 100] - z[z.size() * 2 / 100];
-  }
-  for (const sv::PlacedFrame& p : placed) heights_above_ground.push_back(p.T_world_camera.translation().z() - ground_z);
-  std::nth_element(heights_above_ground.begin(), heights_above_ground.begin() + static_cast<std::ptrdiff_t>(heights_above_ground.size() / 2),
-                   heights_above_ground.end());
-  const double median_height_m = heights_above_ground[heights_above_ground.size() / 2];
-  report.gsd_m = options.gsd_m > 0.0 ? options.gsd_m : std::max(0.01, std::round(100.0 * median_height_m / camera.f_px) / 100.0);
-  // The footprint radius: half the image diagonal at the median height, with margin for tilt.
-  const double footprint_radius_m =
-      1.3 * median_height_m * 0.5 * std::hypot(camera.width_px, camera.height_px) / camera.f_px;
-
-  const mapper::GridGeometry grid{report.gsd_m};
-  const mapper::GeodeticAnchor anchor{origin_tag.latitude_deg, origin_tag.longitude_deg, origin_tag.altitude_m};
-  const std::filesystem::path map_dir = options.out_dir / "map";
-  std::filesystem::remove_all(map_dir, ec);
-  STRATA_TRY(store, mapper::TileStore::open(map_dir, grid, anchor));
-  mapper::TileMapConfig map_config;
-  map_config.grid = grid;
-  map_config.pool.byte_budget = options.map_budget_mib << 20;
-  map_config.ortho.max_footprint_m = 2.0 * footprint_radius_m;
-  // The footprint search and the occlusion march span the terrain's relief: what the tie points show,
-  // with margin, rather than the mapper's mountain-proof default.
-  map_config.ortho.terrain_relief_m = std::max(10.0, 3.0 * relief_m);
-  // Where no DSM cell is known yet, frames drape onto the median ground height, so the orthomosaic
-  // covers every placed frame's footprint (docs/survey.md says where that is flat-ground accurate).
-  map_config.ortho.ground_height_m = ground_z;
-  STRATA_TRY(map, mapper::TileMap::create(map_config, *store));
-
-  sv::DensificationConfig dense_config;
-  if (!options.grid_points) dense_config.max_grid_points = 0;
-  sv::Densifier densifier(dense_config);
-  mapper::SurfaceInterpolationConfig surface_config;
-  // Farmland gives dense points in patches (bare soil and crop rows defeat the matcher): the surface
-  // bridges up to max_distance_m between them, where fields are flat, rather than leaving holes.
-  surface_config.search_radius_m = options.surface_bridge_m;
-  surface_config.max_distance_m = options.surface_bridge_m;
-  mapper::SurfaceInterpolator surface(surface_config, grid);
-  std::vector<sv::DensePoint> cloud;
-  std::vector<double> xs, ys, zs, vs;
-  const Clock::time_point t_dense = Clock::now();
-  for (std::size_t k = 0; k < placed.size(); ++k) {
-    const sv::PlacedFrame& frame = placed[k];
-    std::string error;
-    const sv::SurveyImage* image = cache.get(frame.input_index, error);
-    if (image == nullptr) continue;
-    const sv::SurveyImage reference_image = *image;  // the cache may evict it while neighbours load
-    sv::PosedView reference{&reference_image.grey, &reference_image.rgb, camera, frame.T_world_camera};
-    // Neighbours: the nearest placed frames whose footprints can overlap this one.
-    std::vector<std::pair<double, std::size_t>> by_distance;
-    for (std::size_t j = 0; j < placed.size(); ++j) {
-      if (j == k) continue;
-      const double d = (placed[j].T_world_camera.translation() - frame.T_world_camera.translation()).head<2>().norm();
-      if (d < footprint_radius_m) by_distance.emplace_back(d, j);
-    }
-    std::sort(by_distance.begin(), by_distance.end());
-    if (by_distance.size() > static_cast<std::size_t>(dense_config.max_neighbours)) by_distance.resize(static_cast<std::size_t>(dense_config.max_neighbours));
-    std::vector<sv::SurveyImage> neighbour_images;
-    neighbour_images.reserve(by_distance.size());
-    std::vector<sv::PosedView> neighbours;
-    for (const auto& [d, j] : by_distance) {
-      const sv::SurveyImage* n = cache.get(placed[j].input_index, error);
-      if (n == nullptr) continue;
-      neighbour_images.push_back(*n);
-      neighbours.push_back({&neighbour_images.back().grey, &neighbour_images.back().rgb, camera, placed[j].T_world_camera});
-    }
-    const std::vector<sv::TiePoint> ties = reconstruction->tie_points(frame.input_index);
-    if (!densifier.densify(reference, neighbours, ties).ok()) continue;
-    const sv::DensificationResult& dense = densifier.result();
-    xs.clear();
-    ys.clear();
-    zs.clear();
-    vs.clear();
-    for (const sv::DensePoint& p : dense.points) {
-      xs.push_back(p.p_world.x());
-      ys.push_back(p.p_world.y());
-      zs.push_back(p.p_world.z());
-      vs.push_back(p.variance_m2);
-      cloud.push_back(p);
-    }
-    report.dense_grid_points += dense.counts.grid_points_kept;
-    report.dense_tie_points += dense.counts.tie_points_kept;
-    surface.interpolate({xs, ys, zs, vs});
-    const Eigen::Vector3d c = frame.T_world_camera.translation();
-    make_resident(*map, c.x(), c.y(), footprint_radius_m);
-    surface.feed(*map, frames[frame.input_index].capture_time);
-    report.dsm_cells += surface.counts().cells_fed;
-  }
-  report.dense_points = cloud.size();
-  report.time.dense_s = seconds_since(t_dense);
-  std::fprintf(log, "survey: %zu dense points (%zu grid, %zu tie), DSM at %.2f m\n", report.dense_points, report.dense_grid_points,
-               report.dense_tie_points, report.gsd_m);
+  // --- the frames still in the window (or, with remap, all of them) with the final poses -------------
+  STRATA_CHECK(map_settled(true));
+  if (!builder) return core::InitError{core::ErrorCode::not_found, options.images_dir.string() + ": no point to map"};
+  const SurveyMapCounts& counts = builder->counts();
+  report.gsd_m = builder->settings().gsd_m;
+  report.dense_points = counts.dense_points;
+  report.dense_grid_points = counts.grid_points;
+  report.dense_tie_points = counts.tie_points;
+  report.dsm_cells = counts.dsm_cells;
+  report.ortho_cells = builder->ortho_cells();
+  report.time.dense_s = counts.dense_s;
+  report.time.ortho_s = counts.ortho_s;
+  std::fprintf(log, "survey: %zu dense points (%zu grid, %zu tie), DSM at %.2f m; %zu frames mapped in flight\n", report.dense_points,
+               report.dense_grid_points, report.dense_tie_points, report.gsd_m, report.mapped_in_flight);
   std::fflush(log);
-
-  const Clock::time_point t_ortho = Clock::now();
-  const mapper::PinholeCamera pinhole = pinhole_of(camera);
-  for (const sv::PlacedFrame& frame : placed) {
-    std::string error;
-    const sv::SurveyImage* image = cache.get(frame.input_index, error);
-    if (image == nullptr) continue;
-    const Eigen::Vector3d c = frame.T_world_camera.translation();
-    make_resident(*map, c.x(), c.y(), footprint_radius_m);
-    const mapper::ColorImageView view{image->rgb.width, image->rgb.height, image->rgb.width * 3, image->rgb.pixels};
-    map->integrate_ortho(view, pinhole, frame.T_world_camera, frames[frame.input_index].capture_time);
-  }
-  report.ortho_cells = map->counters().ortho_cells_written;
-  report.time.ortho_s = seconds_since(t_ortho);
-  STRATA_CHECK(map->pool().flush_all_blocking());
+  STRATA_CHECK(builder->flush());
+  mapper::TileStore& store = builder->store();
+  const std::vector<sv::DensePoint>& cloud = builder->cloud();
 
   // --- outputs --------------------------------------------------------------------------------------
   const Clock::time_point t_export = Clock::now();
   MapLayers layers;
   layers.dsm_tif = layers.ortho_tif = layers.xyz = layers.mesh = true;
   MapExportOptions export_options;
-  report.export_failures = export_map_layers(*store, options.out_dir, layers, export_options, log);
+  report.export_failures = export_map_layers(store, options.out_dir, layers, export_options, log);
   if (const core::InitStatus s = write_cloud_ply(options.out_dir / "cloud.ply", cloud); !s.ok()) report.export_failures.push_back(s.error().message);
   if (const core::InitStatus s = write_trajectory(options.out_dir / "trajectory.tum", frames, placed); !s.ok())
     report.export_failures.push_back(s.error().message);
-  report.epsg = store->georeference() ? store->georeference()->epsg() : 0;
+  for (const auto& [tif, png, kind] : {std::tuple{"ortho.tif", "ortho_thumbnail.png", mapper::ThumbnailKind::orthophoto},
+                                       std::tuple{"dsm.tif", "dsm_thumbnail.png", mapper::ThumbnailKind::elevation}}) {
+    if (!std::filesystem::exists(options.out_dir / tif)) continue;  // its export failed, and says why
+    const core::InitStatus s = mapper::export_thumbnail_png(options.out_dir / tif, options.out_dir / png, kind);
+    if (!s.ok()) report.export_failures.push_back(s.error().message);
+  }
+  report.epsg = store.georeference() ? store.georeference()->epsg() : 0;
   report.time.export_s = seconds_since(t_export);
   report.time.total_s = seconds_since(t_start);
   report.time.after_last_frame_s = seconds_since(t_last_frame);

@@ -2,6 +2,7 @@
 // faces come from the mesh export's line), the accuracy figures that need no ground truth
 // (reprojection, GNSS residuals, seams) and the time of each stage.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -31,6 +32,7 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     j << "  \"images\": " << json_quote(options.images_dir.string()) << ",\n";
     j << "  \"images_found\": " << r.images_found << ",\n  \"frames_read\": " << r.frames_read << ",\n";
     j << "  \"frames_placed\": " << r.frames_placed << ",\n";
+    j << "  \"mapped_in_flight\": " << r.mapped_in_flight << ",\n  \"in_flight_shift_rms_m\": " << number(r.in_flight_shift_rms_m) << ",\n";
     j << "  \"features\": " << json_quote(estimator::stereo::to_string(options.reconstruction.features)) << ",\n";
     j << "  \"georeference\": " << json_quote(sv::to_string(options.reconstruction.georeference)) << ",\n";
     j << "  \"grid_points\": " << (options.grid_points ? "true" : "false") << ",\n";
@@ -64,6 +66,8 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
   m << "Images: `" << options.images_dir.string() << "`; " << r.images_found << " found, " << r.frames_read << " read, "
     << r.frames_placed << " placed.\n\n";
   m << "| figure | value |\n|---|---|\n";
+  m << "| frames mapped in flight | " << r.mapped_in_flight << " (moved " << number(r.in_flight_shift_rms_m, 3)
+    << " m RMS by the final adjustment since) |\n";
   m << "| features / georeference | " << estimator::stereo::to_string(options.reconstruction.features) << " / "
     << sv::to_string(options.reconstruction.georeference) << " |\n";
   m << "| sparse points (observations) | " << r.pose.points << " (" << r.pose.observations << ") |\n";
@@ -81,6 +85,9 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     << number(r.time.final_adjustment_s, 1) << " | " << number(r.time.dense_s, 1) << " | " << number(r.time.ortho_s, 1) << " | "
     << number(r.time.export_s, 1) << " | " << number(r.time.total_s, 1) << " | " << number(r.time.after_last_frame_s, 1) << " |\n";
   m << "\nOutputs: `dsm.tif`, `ortho.tif` (Cloud-Optimized GeoTIFF), `tiles/` (XYZ), `mesh.obj`, `cloud.ply`, `trajectory.tum`.\n";
+  if (std::filesystem::exists(options.out_dir / "ortho_thumbnail.png")) {
+    m << "\n| orthomosaic | DSM (grey: mean +/- 3 sigma) |\n|---|---|\n| ![orthomosaic](ortho_thumbnail.png) | ![DSM](dsm_thumbnail.png) |\n";
+  }
   if (!r.skipped.empty()) {
     m << "\n## Skipped\n\n";
     for (const std::string& s : r.skipped) m << "- " << s << "\n";

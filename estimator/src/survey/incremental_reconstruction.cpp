@@ -403,6 +403,19 @@ class Reconstruction final : public IncrementalReconstruction {
     result.new_points = triangulate_new(f);
     result.window_rms_px = adjust_window();
     update_ground();
+    calibrate_early();
+  }
+
+  // The camera is self-calibrated in flight too, over the whole block once it holds enough frames
+  // (twice, as it grows), so that what is mapped in flight uses the calibrated focal length: 2 % of f
+  // is 1.4 m of height at 70 m.
+  void calibrate_early() {
+    if (!config_.self_calibrate) return;
+    if (frames_.size() != config_.early_calibration_frames && frames_.size() != 3 * config_.early_calibration_frames) return;
+    std::vector<bool> variable(frames_.size(), true);
+    if (!gnss_priors_active()) variable[0] = false;
+    run_bundle(variable, true, 30);
+    remove_outliers(variable);
   }
 
   // A frame that matched nothing may still match a frame placed after it (a low-texture frame and

@@ -23,6 +23,7 @@ struct SurveyOptions {
   int work_width_px = 900;       // every stage works on frames resampled to this width
   bool grid_points = true;       // densification's grid points (000_… §III); false: tie points only
   double surface_bridge_m = 10.0;  // the per-frame DSM interpolates across gaps up to this wide
+  bool remap = false;            // map every frame after the final adjustment instead of in flight
   std::size_t map_budget_mib = 256;
   estimator::survey::ReconstructionConfig reconstruction;
 };
@@ -42,6 +43,8 @@ struct SurveyReport {
   std::size_t images_found = 0;
   std::size_t frames_read = 0;
   std::size_t frames_placed = 0;
+  std::size_t mapped_in_flight = 0;          // frames mapped before the last frame arrived
+  double in_flight_shift_rms_m = 0.0;        // how far the final adjustment moved them since
   std::vector<std::string> skipped;         // "<file>: why", input and pose stage alike
   estimator::survey::FinishReport pose;
   double seam_rms_m = 0.0;                  // ground misalignment between overlapping frames' rays

@@ -14,7 +14,8 @@
 //     refined by the GNSS priors of every adjustment (`refined`) or kept, the block visual-only from
 //     then on (`fixed`).
 // A frame that matches nothing waits (max_pending) and is retried against the frames placed after it.
-// finish() adjusts the whole survey once, with self-calibration of focal length and radial distortion.
+// finish() adjusts the whole survey once, with self-calibration of focal length and radial distortion
+// (also done over the block at early_calibration_frames and three times that, for what is mapped in flight).
 //
 // A background task, not the real-time path: OpenCV and Ceres allocate. The work per frame is bounded
 // by max_features, max_pairs and window_frames; the memory grows with the frames kept (max_frames).
@@ -60,6 +61,7 @@ struct ReconstructionConfig {
   double max_tilt_deg = 40.0;            // a placement looking farther from nadir is wrong
   double gnss_gate_m = 25.0;             // and so is one farther from its GNSS fix
   bool self_calibrate = true;            // f, k1, k2 in the final adjustment
+  std::size_t early_calibration_frames = 12;  // and over the whole block at this many frames and 3x it
   std::size_t max_frames = 5000;
   std::size_t max_pending = 8;           // unplaced frames kept to retry against later ones
 };
