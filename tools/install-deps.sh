@@ -28,6 +28,7 @@ native_packages=(
   libzstd-dev liblz4-dev           # MCAP chunk compression
   libisal-dev                      # fast CRC-32 of MCAP chunks (optional at build time)
   libopencv-dev                    # estimator stereo front end: SIFT/ORB/AKAZE, stereoRectify, PNG (optional at build time)
+  libceres-dev                     # survey bundle adjustment (optional at build time)
   libexiv2-dev                     # estimator survey input: EXIF/XMP tags of geotagged JPEGs (optional at build time, with OpenCV)
   libgdal-dev libsqlite3-dev       # map exports: GeoTIFF/COG and PNG web tiles (GDAL), MBTiles (SQLite)
   gdal-bin python3-gdal            # tests: gdalinfo and the COG validator check every GeoTIFF export

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 
@@ -244,7 +245,7 @@ class Reconstruction final : public IncrementalReconstruction {
   }
   double reprojection_px(std::size_t f, const Eigen::Vector3d& p_world, const Eigen::Vector2d& px) const {
     Eigen::Vector2d predicted;
-    if (!reproject(poses_[f], camera_, nominal_.cx_px, nominal_.cy_px, p_world, predicted)) return INFINITY;
+    if (!reproject(poses_[f], camera_, nominal_.cx_px, nominal_.cy_px, p_world, predicted)) return std::numeric_limits<double>::infinity();
     return (predicted - px).norm();
   }
   bool gnss_priors_active() const { return config_.georeference == GeoreferenceMode::refined || !georeference_fixed_; }

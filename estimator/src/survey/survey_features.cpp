@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/flann.hpp>
@@ -104,7 +105,7 @@ std::vector<FeatureMatch> match_features(const FrameFeatures& a, const FrameFeat
   knn2(a.descriptors, b, ab);
   // One to one: a feature of b claimed by several of a keeps the closest.
   std::vector<int> best_a_of_b(static_cast<std::size_t>(b.descriptors.rows), -1);
-  std::vector<float> best_distance(static_cast<std::size_t>(b.descriptors.rows), INFINITY);
+  std::vector<float> best_distance(static_cast<std::size_t>(b.descriptors.rows), std::numeric_limits<float>::infinity());
   for (const auto& m : ab) {
     if (m.size() != 2 || !(m[0].distance < static_cast<float>(ratio) * m[1].distance)) continue;
     const std::size_t j = static_cast<std::size_t>(m[0].trainIdx);
@@ -161,7 +162,7 @@ PairVerification verify_pair(const FrameFeatures& a, const FrameFeatures& b, con
   }
   // Of the candidates that put nearly all inliers in front of both cameras, the one that tilts the
   // optical axis least: survey frames all look roughly down, the mirror solutions do not.
-  double best_tilt = INFINITY;
+  double best_tilt = std::numeric_limits<double>::infinity();
   for (const MotionCandidate& c : candidates) {
     if (count_in_front(a, b, v.inliers, c) * 10 < v.inliers.size() * 9) continue;
     const double tilt = std::acos(std::clamp((c.R * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
