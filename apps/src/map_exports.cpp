@@ -102,7 +102,10 @@ MapLayers default_map_layers(const mapper::TileStore& store, std::FILE* out) {
 }
 
 std::vector<std::string> export_map_layers(mapper::TileStore& map, const std::filesystem::path& dir, const MapLayers& layers,
-                                           const MapExportOptions& options, std::FILE* out) {
+                                           const MapExportOptions& options, std::FILE* out, MapExportSummary* summary) {
+  MapExportSummary unused;
+  MapExportSummary& sum = summary != nullptr ? *summary : unused;
+  sum.pixel_area_m2 = map.geometry().resolution_m * map.geometry().resolution_m;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return {"export " + dir.string() + ": cannot create: " + ec.message()};
@@ -125,13 +128,26 @@ std::vector<std::string> export_map_layers(mapper::TileStore& map, const std::fi
   step(layers.dsm, [&] { return run("dsm", [&](const Progress& p) { return mapper::export_dsm_ply(map, dir / "dsm.ply", p); }, map_print("dsm")); });
   step(layers.las, [&] { return run("las", [&](const Progress& p) { return mapper::export_dsm_las(map, dir / "points.las", p); }, las_print("las")); });
   step(layers.mesh, [&] {
-    return run("mesh", [&](const Progress& p) { return mapper::export_mesh(map, dir / "mesh.obj", options.mesh, p); }, mesh_print("mesh"));
+    return run("mesh", [&](const Progress& p) { return mapper::export_mesh(map, dir / "mesh.obj", options.mesh, p); },
+               [&](const mapper::MeshReport& r) {
+                 sum.mesh_vertices = r.vertices;
+                 sum.mesh_triangles = r.triangles;
+                 mesh_print("mesh")(r);
+               });
   });
   step(layers.dsm_tif, [&] {
-    return run("dsm-tif", [&](const Progress& p) { return mapper::export_dsm_geotiff(map, dir / "dsm.tif", p); }, tif_print("dsm-tif"));
+    return run("dsm-tif", [&](const Progress& p) { return mapper::export_dsm_geotiff(map, dir / "dsm.tif", p); },
+               [&](const mapper::GeoTiffReport& r) {
+                 sum.dsm_valid_px = r.valid_px;
+                 tif_print("dsm-tif")(r);
+               });
   });
   step(layers.ortho_tif, [&] {
-    return run("ortho-tif", [&](const Progress& p) { return mapper::export_ortho_geotiff(map, dir / "ortho.tif", p); }, tif_print("ortho-tif"));
+    return run("ortho-tif", [&](const Progress& p) { return mapper::export_ortho_geotiff(map, dir / "ortho.tif", p); },
+               [&](const mapper::GeoTiffReport& r) {
+                 sum.ortho_valid_px = r.valid_px;
+                 tif_print("ortho-tif")(r);
+               });
   });
   step(layers.xyz, [&] {
     return run("xyz", [&](const Progress& p) { return mapper::export_xyz_tiles(map, dir / "tiles", options.web, p); }, web_print("xyz"));

@@ -129,13 +129,16 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   std::unique_ptr<SurveyMapBuilder> builder;
   std::vector<bool> read_ok(frames.size(), false), mapped(frames.size(), false);
   std::vector<Eigen::Vector3d> mapped_centre(frames.size(), Eigen::Vector3d::Zero());
-  // A frame is mapped once this many frames were placed after it: the window no longer moves it.
-  const std::size_t settle_frames = options.reconstruction.window_frames;
+  // A frame is mapped once this many frames were placed after it (the window no longer moves it), and
+  // nothing before the block's last in-flight self-calibration (3x early_calibration_frames): a focal
+  // length that changes by 2 % after frames were mapped would step their heights by 1.4 m at 70 m.
+  const std::size_t settle_frames = 2 * options.reconstruction.window_frames;
+  const std::size_t first_map_at = std::max(settle_frames + 1, 3 * options.reconstruction.early_calibration_frames + 1);
   const auto map_settled = [&](bool all) -> core::InitStatus {
     const std::vector<sv::PlacedFrame> placed = reconstruction->placed_frames();
     if (!builder) {
       SurveyMapSettings settings;
-      if (placed.size() <= settle_frames || !survey_map_settings(*reconstruction, options, settings)) return core::Ok{};
+      if ((!all && placed.size() < first_map_at) || !survey_map_settings(*reconstruction, options, settings)) return core::Ok{};
       STRATA_TRY(created, SurveyMapBuilder::create(options, settings, anchor, map_dir));
       builder = std::move(created);
     }
@@ -233,7 +236,12 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   MapLayers layers;
   layers.dsm_tif = layers.ortho_tif = layers.xyz = layers.mesh = true;
   MapExportOptions export_options;
-  report.export_failures = export_map_layers(store, options.out_dir, layers, export_options, log);
+  MapExportSummary summary;
+  report.export_failures = export_map_layers(store, options.out_dir, layers, export_options, log, &summary);
+  report.mesh_vertices = summary.mesh_vertices;
+  report.mesh_triangles = summary.mesh_triangles;
+  report.dsm_area_m2 = static_cast<double>(summary.dsm_valid_px) * summary.pixel_area_m2;
+  report.ortho_area_m2 = static_cast<double>(summary.ortho_valid_px) * summary.pixel_area_m2;
   if (const core::InitStatus s = write_cloud_ply(options.out_dir / "cloud.ply", cloud); !s.ok()) report.export_failures.push_back(s.error().message);
   if (const core::InitStatus s = write_trajectory(options.out_dir / "trajectory.tum", frames, placed); !s.ok())
     report.export_failures.push_back(s.error().message);

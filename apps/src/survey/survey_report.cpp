@@ -48,6 +48,8 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     j << "  \"dense_points\": " << r.dense_points << ",\n  \"dense_grid_points\": " << r.dense_grid_points
       << ",\n  \"dense_tie_points\": " << r.dense_tie_points << ",\n";
     j << "  \"dsm_cells_fed\": " << r.dsm_cells << ",\n  \"ortho_cells_written\": " << r.ortho_cells << ",\n";
+    j << "  \"mesh\": {\"vertices\": " << r.mesh_vertices << ", \"faces\": " << r.mesh_triangles << "},\n";
+    j << "  \"coverage_m2\": {\"dsm\": " << number(r.dsm_area_m2, 0) << ", \"ortho\": " << number(r.ortho_area_m2, 0) << "},\n";
     j << "  \"gsd_m\": " << number(r.gsd_m) << ",\n  \"epsg\": " << r.epsg << ",\n";
     j << "  \"seconds\": {\"input\": " << number(r.time.input_s) << ", \"pose\": " << number(r.time.pose_s)
       << ", \"final_adjustment\": " << number(r.time.final_adjustment_s) << ", \"dense\": " << number(r.time.dense_s)
@@ -79,7 +81,9 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
   m << "| misalignment at seams (ground) | " << number(r.seam_rms_m, 3) << " m RMS, median " << number(r.seam_median_m, 3)
     << " m, 95 % within " << number(r.seam_p95_m, 3) << " m, over " << r.seam_samples << " rays |\n";
   m << "| dense points (grid / tie) | " << r.dense_points << " (" << r.dense_grid_points << " / " << r.dense_tie_points << ") |\n";
-  m << "| DSM / orthophoto cells | " << r.dsm_cells << " / " << r.ortho_cells << " at " << number(r.gsd_m, 2) << " m, EPSG:" << r.epsg << " |\n";
+  m << "| mesh (the VSLAM paper's points and faces) | " << r.mesh_vertices << " vertices, " << r.mesh_triangles << " faces |\n";
+  m << "| covered by the DSM / orthomosaic | " << number(r.dsm_area_m2 / 1e4, 2) << " ha / " << number(r.ortho_area_m2 / 1e4, 2) << " ha |\n";
+  m << "| DSM / orthophoto cell updates | " << r.dsm_cells << " / " << r.ortho_cells << " at " << number(r.gsd_m, 2) << " m, EPSG:" << r.epsg << " |\n";
   m << "\n## Time per stage (s)\n\n| input | pose | final adjustment | dense + DSM | ortho | export | total | last frame to exports |\n"
     << "|---|---|---|---|---|---|---|---|\n| " << number(r.time.input_s, 1) << " | " << number(r.time.pose_s, 1) << " | "
     << number(r.time.final_adjustment_s, 1) << " | " << number(r.time.dense_s, 1) << " | " << number(r.time.ortho_s, 1) << " | "

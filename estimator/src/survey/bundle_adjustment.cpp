@@ -41,6 +41,16 @@ struct GnssResidual {
   }
 };
 
+struct FocalPrior {
+  double nominal_f_px, inverse_sigma_px;
+
+  template <typename T>
+  bool operator()(const T* camera, T* residual) const {
+    residual[0] = (camera[0] - T(nominal_f_px)) * T(inverse_sigma_px);
+    return true;
+  }
+};
+
 double rms_px(const BaProblem& problem) {
   double sum = 0.0;
   std::size_t n = 0;
@@ -102,6 +112,11 @@ BaSummary solve_bundle(BaProblem& problem, const BaOptions& options) {
     if (!variable) ceres_problem.SetParameterBlockConstant((*problem.poses)[static_cast<std::size_t>(f)].data());
   }
   if (!problem.observations.empty() && !problem.refine_camera) ceres_problem.SetParameterBlockConstant(problem.camera->data());
+  if (!problem.observations.empty() && problem.refine_camera && problem.focal_prior_sigma > 0.0 && problem.nominal_f_px > 0.0) {
+    auto* cost = new ceres::AutoDiffCostFunction<FocalPrior, 1, 3>(
+        new FocalPrior{problem.nominal_f_px, 1.0 / (problem.focal_prior_sigma * problem.nominal_f_px)});
+    ceres_problem.AddResidualBlock(cost, nullptr, problem.camera->data());
+  }
 
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;

@@ -37,6 +37,11 @@ struct BaProblem {
   std::vector<BaGnssPrior> gnss;            // only of variable frames
   std::vector<bool> frame_variable;         // per frame; a frame used but not variable is held
   bool refine_camera = false;
+  // When the camera is refined: its focal length is held near the nominal one by this relative
+  // standard deviation (0: free). Over flat ground seen straight down, focal length and ground depth
+  // trade against each other almost freely; the nominal value (EXIF) breaks the tie.
+  double nominal_f_px = 0.0;
+  double focal_prior_sigma = 0.0;
 };
 
 struct BaOptions {

@@ -248,6 +248,18 @@ class Reconstruction final : public IncrementalReconstruction {
     if (!reproject(poses_[f], camera_, nominal_.cx_px, nominal_.cy_px, p_world, predicted)) return std::numeric_limits<double>::infinity();
     return (predicted - px).norm();
   }
+  // Two frames farther apart than this cannot overlap: the configured distance, or with 0 one and a half
+  // footprint widths at the median height above the ground (until that is known, 120 m).
+  double max_pair_distance_m() const {
+    if (config_.max_pair_distance_m > 0.0) return config_.max_pair_distance_m;
+    if (!ground_known_ || frames_.empty()) return 120.0;
+    std::vector<double> heights;
+    for (std::size_t f = 0; f < frames_.size(); ++f) heights.push_back(centre(f).z() - ground_z_m_);
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2), heights.end());
+    const double width_m = std::max(1.0, heights[heights.size() / 2]) * nominal_.width_px / camera_[0];
+    return 1.5 * width_m;
+  }
+
   bool gnss_priors_active() const { return config_.georeference == GeoreferenceMode::refined || !georeference_fixed_; }
 
   // --- matching ---------------------------------------------------------------------------------
@@ -271,7 +283,7 @@ class Reconstruction final : public IncrementalReconstruction {
     std::vector<PairLink> links;
     for (const int j : candidates) {
       if (result.pairs_tried >= config_.max_pairs) break;
-      if (distance_m(j) > config_.max_pair_distance_m) continue;
+      if (distance_m(j) > max_pair_distance_m()) continue;
       ++result.pairs_tried;
       const Frame& other = frames_[static_cast<std::size_t>(j)];
       const std::vector<FeatureMatch> putative = match_features(frame.features, other.features, config_.ratio);
@@ -568,6 +580,8 @@ class Reconstruction final : public IncrementalReconstruction {
     problem.cy_px = nominal_.cy_px;
     problem.frame_variable = variable;
     problem.refine_camera = refine_camera;
+    problem.nominal_f_px = nominal_.f_px;
+    problem.focal_prior_sigma = config_.focal_prior_sigma;
     for (const Track& t : tracks_) {
       if (t.point < 0) continue;
       const bool touches_variable = std::any_of(t.observations.begin(), t.observations.end(),

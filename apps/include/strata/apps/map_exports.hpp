@@ -31,10 +31,17 @@ struct MapExportOptions {
   mapper::MeshConfig mesh;
 };
 
+// What the layers made hold, for reports (zero for a layer not made).
+struct MapExportSummary {
+  std::size_t mesh_vertices = 0, mesh_triangles = 0;
+  std::size_t dsm_valid_px = 0, ortho_valid_px = 0;  // of the GeoTIFFs
+  double pixel_area_m2 = 0.0;                         // of the GeoTIFFs' pixels
+};
+
 // Writes the layers into dir (created), a report line each to `out` and a progress bar on a terminal.
 // A layer that fails does not stop the others; the failures are returned (empty: every layer made).
-// Damaged tiles are warned about on stderr.
+// Damaged tiles are warned about on stderr. `summary`, when given, gets the figures above.
 std::vector<std::string> export_map_layers(mapper::TileStore& store, const std::filesystem::path& dir, const MapLayers& layers,
-                                           const MapExportOptions& options, std::FILE* out);
+                                           const MapExportOptions& options, std::FILE* out, MapExportSummary* summary = nullptr);
 
 }  // namespace strata::apps

@@ -45,7 +45,7 @@ struct ReconstructionConfig {
   std::size_t max_features = 6000;
   double ratio = 0.8;                    // Lowe's ratio test
   std::size_t max_pairs = 6;             // placed frames each new frame is matched against
-  double max_pair_distance_m = 120.0;    // GNSS distance beyond which two frames cannot overlap
+  double max_pair_distance_m = 0.0;      // GNSS distance beyond which two frames cannot overlap; 0: 1.5 footprints
   std::size_t min_inliers = 25;          // a verified pair
   double ransac_threshold_px = 2.0;
   std::size_t min_pnp_points = 20;
@@ -62,6 +62,7 @@ struct ReconstructionConfig {
   double gnss_gate_m = 25.0;             // and so is one farther from its GNSS fix
   bool self_calibrate = true;            // f, k1, k2 in the final adjustment
   std::size_t early_calibration_frames = 12;  // and over the whole block at this many frames and 3x it
+  double focal_prior_sigma = 0.03;       // relative: the EXIF focal length holds f where geometry cannot
   std::size_t max_frames = 5000;
   std::size_t max_pending = 8;           // unplaced frames kept to retry against later ones
 };
