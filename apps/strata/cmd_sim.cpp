@@ -2,6 +2,8 @@
 // simulated flight through a seeded world with the sensors that world calls for, every device an
 // emulator behind the software HAL driven by the real drivers, and records everything (decoded
 // channels, device channels and /truth/pose) into one MCAP log. The same seed gives the same log.
+// strata sim field [--flight survey-H] --images DIR [--seed N] [--frames N]: the survey's photos as
+// a folder of geotagged JPEGs instead (apps/sim_survey_images.hpp).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +13,7 @@
 #include "strata/apps/config.hpp"
 #include "strata/apps/daemon.hpp"
 #include "strata/apps/sim_scenario.hpp"
+#include "strata/apps/sim_survey_images.hpp"
 
 namespace strata::cli {
 
@@ -18,11 +21,15 @@ namespace {
 
 int usage(FILE* out) {
   std::fputs("usage: strata sim WORLD [--flight NAME] --out LOG [--seed N] [--duration S] [--print-config]\n"
+             "       strata sim field [--flight survey-H] --images DIR [--seed N] [--frames N]\n"
              "Flies a simulated flight and records it (docs/simulation.md):\n"
              "  mine    roadway (default), hover       IMU + RPLIDAR + D435i, GPS-denied\n"
              "  field   survey-100 (default), survey-80, survey-120, survey-150, hover   IMU + GNSS + gimbal camera\n"
              "  room    hover                          IMU + RPLIDAR + D435i\n"
-             "--duration cuts the flight short; --print-config prints the configuration it runs and exits.\n",
+             "--duration cuts the flight short; --print-config prints the configuration it runs and exits.\n"
+             "--images writes a survey flight's photos as geotagged JPEGs into DIR, as a camera would (GPS with\n"
+             "the simulated receiver's standard error), and the true cameras into DIR/truth/cameras.csv, for\n"
+             "strata survey --images DIR; --frames keeps only the first N photos.\n",
              out);
   return out == stdout ? 0 : 2;
 }
@@ -46,11 +53,37 @@ std::string navigation_yaml(const std::string& world) {
   return "navigation: {imu: imu0, gnss: gnss0, origin: {latitude_deg: 47.3977, longitude_deg: 8.5456, height_m: 488}}\n";
 }
 
+// --images: render and tag the survey's photos instead of flying the sensors.
+int write_images(const std::string& world, const std::string& flight, const std::string& dir, std::uint64_t seed,
+                 std::size_t frames) {
+  auto scenario = apps::SimScenario::create(apps::ScenarioConfig{world, flight}, seed);
+  if (!scenario.ok()) {
+    std::fprintf(stderr, "strata sim: %s\n", scenario.error().message.c_str());
+    return 2;
+  }
+  if (scenario.value()->survey_photos().empty()) {
+    std::fprintf(stderr, "strata sim: --images needs a survey flight (field: survey-80, survey-100, survey-120, survey-150), not %s %s\n",
+                 world.c_str(), scenario.value()->flight_name().c_str());
+    return 2;
+  }
+  apps::SimSurveyImagesOptions options;
+  options.out_dir = dir;
+  options.seed = seed;
+  options.max_frames = frames;
+  const auto written = apps::write_sim_survey_images(*scenario.value(), options, stdout);
+  if (!written.ok()) {
+    std::fprintf(stderr, "strata sim: %s\n", written.error().message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  std::string world, flight, out, seed = "1";
+  std::string world, flight, out, images, seed = "1";
   double duration_s = 0.0;
+  std::size_t frames = 0;
   bool print_config = false;
   for (int i = 0; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -73,6 +106,16 @@ int cmd_sim(int argc, char** argv) {
         std::fprintf(stderr, "strata sim: --duration: expected seconds > 0, got '%s'\n", argv[i]);
         return 2;
       }
+    } else if (arg == "--images" && has_value) {
+      images = argv[++i];
+    } else if (arg == "--frames" && has_value) {
+      char* end = nullptr;
+      const long long n = std::strtoll(argv[++i], &end, 10);
+      if (*end != '\0' || n < 1 || n > 1000000) {
+        std::fprintf(stderr, "strata sim: --frames: expected a count >= 1, got '%s'\n", argv[i]);
+        return 2;
+      }
+      frames = static_cast<std::size_t>(n);
     } else if (arg == "--print-config") {
       print_config = true;
     } else if (arg.rfind("--", 0) != 0 && world.empty()) {
@@ -81,6 +124,17 @@ int cmd_sim(int argc, char** argv) {
       std::fprintf(stderr, "strata sim: unexpected argument '%s'\n", arg.c_str());
       return usage(stderr);
     }
+  }
+  if (!images.empty()) {
+    if (world.empty() || !out.empty() || print_config || duration_s > 0.0) {
+      std::fprintf(stderr, "strata sim: --images goes with a world and --flight, --seed, --frames only\n");
+      return usage(stderr);
+    }
+    return write_images(world, flight, images, std::strtoull(seed.c_str(), nullptr, 10), frames);
+  }
+  if (frames > 0) {
+    std::fprintf(stderr, "strata sim: --frames goes with --images\n");
+    return usage(stderr);
   }
   if (world.empty() || (out.empty() && !print_config)) return usage(stderr);
   if (apps::flights_of(world).empty()) {

@@ -108,8 +108,9 @@ core::InitResult<std::unique_ptr<SimScenario>> SimScenario::create(const Scenari
       std::from_chars(h.data(), h.data() + h.size(), height);
       plan.height_m = height;
       STRATA_TRY(survey, sim::lawnmower_survey(plan));
-      s->trajectory_ = std::make_unique<ShiftedTrajectory>(owned(std::move(survey.trajectory)),
-                                                           Eigen::Vector3d(centre.x(), centre.y(), ground_m), kSurveyRest_s);
+      const Eigen::Vector3d offset_m(centre.x(), centre.y(), ground_m);
+      for (const sim::SurveyPhoto& photo : survey.photos) s->survey_photos_.push_back({photo.t_s + kSurveyRest_s, photo.p_world_m + offset_m});
+      s->trajectory_ = std::make_unique<ShiftedTrajectory>(owned(std::move(survey.trajectory)), offset_m, kSurveyRest_s);
     }
     hover.centre_world_m = Eigen::Vector3d(centre.x(), centre.y(), ground_m + 30.0);
     s->world_ = std::move(field);

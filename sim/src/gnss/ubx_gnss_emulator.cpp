@@ -15,14 +15,6 @@ constexpr std::size_t kFrameBytes = 8 + 92;
 // GPS time of week at simulated time zero (a Tuesday noon), so iTOW does not start at 0.
 constexpr std::int64_t kTowAtZeroMs = 2LL * 86400000 + 12LL * 3600000;
 
-// Standard: 1-sigma horizontal 1.0 m per axis, vertical 2.0 m, correlated over ~60 s, as an L1
-// receiver without corrections shows; RTK fixed: 1 cm / 2 cm, nearly white.
-struct ErrorModel {
-  double sigma_h_m, sigma_v_m, correlation_s, reported_h_acc_m, reported_v_acc_m;
-};
-constexpr ErrorModel kStandard{1.0, 2.0, 60.0, 2.5, 4.0};
-constexpr ErrorModel kRtkFixed{0.01, 0.02, 1.0, 0.014, 0.02};
-
 void put_u16(std::uint8_t* p, std::size_t at, std::uint16_t v) {
   p[at] = static_cast<std::uint8_t>(v);
   p[at + 1] = static_cast<std::uint8_t>(v >> 8);
@@ -35,7 +27,8 @@ std::int32_t scaled(double v, double scale) { return static_cast<std::int32_t>(s
 
 }  // namespace
 
-UbxGnssEmulator::UbxGnssEmulator(const GnssEmulatorConfig& config) : config_(config), rng_(config.seed) {
+UbxGnssEmulator::UbxGnssEmulator(const GnssEmulatorConfig& config)
+    : config_(config), rng_(config.seed), error_(gnss_error_model(config.quality)) {
   if (config_.scene && config_.scene->trajectory == nullptr) config_.scene.reset();  // scene_mode() tells
   if (config_.scene) {
     local_ = std::make_unique<GeographicLib::LocalCartesian>(config_.latitude_deg, config_.longitude_deg,
@@ -81,13 +74,8 @@ void UbxGnssEmulator::truth_at(core::Timestamp t, double& latitude_deg, double& 
 }
 
 void UbxGnssEmulator::encode_epoch(core::Timestamp t, std::uint8_t* f) {
-  const ErrorModel& model = config_.quality == GnssQuality::rtk_fixed ? kRtkFixed : kStandard;
-  const double dt = 1.0 / config_.rate_hz;
-  const double a = std::exp(-dt / model.correlation_s);
-  const double b = std::sqrt(1.0 - a * a);
-  error_east_m_ = a * error_east_m_ + b * rng_.normal(0.0, model.sigma_h_m);
-  error_north_m_ = a * error_north_m_ + b * rng_.normal(0.0, model.sigma_h_m);
-  error_up_m_ = a * error_up_m_ + b * rng_.normal(0.0, model.sigma_v_m);
+  const GnssErrorModel& model = gnss_error_model(config_.quality);
+  const Eigen::Vector3d& error_enu_m = error_.step(1.0 / config_.rate_hz, rng_);
 
   bool in_outage = false;
   for (const hal::soft::TimeWindow& w : config_.outages) in_outage |= w.contains(t);
@@ -95,7 +83,6 @@ void UbxGnssEmulator::encode_epoch(core::Timestamp t, std::uint8_t* f) {
   double lat = 0, lon = 0, height = 0;
   double v_east = config_.velocity_east_mps, v_north = config_.velocity_north_mps, v_up = config_.velocity_up_mps;
   if (config_.scene) {
-    const Eigen::Vector3d error_enu_m(error_east_m_, error_north_m_, error_up_m_);
     enu_to_geodetic(truth_enu_m(t) + error_enu_m, lat, lon, height);
     const Eigen::Vector3d v = truth_velocity_enu_m_s(t);
     v_east = v.x();
@@ -104,9 +91,9 @@ void UbxGnssEmulator::encode_epoch(core::Timestamp t, std::uint8_t* f) {
   } else {
     truth_at(t, lat, lon, height);
     const double lat_rad = lat * kPi / 180.0;
-    lat += error_north_m_ / 111132.95;  // metres per degree of latitude, near enough for an error
-    lon += error_east_m_ / (111319.49 * std::cos(lat_rad));
-    height += error_up_m_;
+    lat += error_enu_m.y() / 111132.95;  // metres per degree of latitude, near enough for an error
+    lon += error_enu_m.x() / (111319.49 * std::cos(lat_rad));
+    height += error_enu_m.z();
   }
 
   std::memset(f, 0, kFrameBytes);

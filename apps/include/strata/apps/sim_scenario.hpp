@@ -9,6 +9,7 @@
 
 #include "strata/apps/config.hpp"
 #include "strata/core/status.hpp"
+#include "strata/sim/flights/lawnmower_survey.hpp"
 #include "strata/sim/sensor_mount.hpp"
 #include "strata/sim/trajectory.hpp"
 #include "strata/sim/world/world.hpp"
@@ -27,6 +28,9 @@ class SimScenario {
   // What a scene-mode emulator samples (both outlive it: the scenario lives as long as the daemon).
   sim::SceneRef scene() const { return {world_.get(), trajectory_.get()}; }
   double duration_s() const { return trajectory_->duration_s(); }
+  // A survey flight's planned photos (trigger time on the trajectory, body position in the world
+  // frame), in flight order; empty for other flights.
+  const std::vector<sim::SurveyPhoto>& survey_photos() const { return survey_photos_; }
   const std::string& world_name() const { return world_name_; }
   const std::string& flight_name() const { return flight_name_; }
 
@@ -34,6 +38,7 @@ class SimScenario {
   SimScenario() = default;
   std::unique_ptr<sim::world::World> world_;
   std::unique_ptr<sim::Trajectory> trajectory_;
+  std::vector<sim::SurveyPhoto> survey_photos_;
   std::string world_name_, flight_name_;
 };
 

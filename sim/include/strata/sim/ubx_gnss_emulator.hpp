@@ -15,6 +15,7 @@
 #include "strata/core/static_vector.hpp"
 #include "strata/hal/soft/fault_injector.hpp"
 #include "strata/hal/soft/soft_serial_port.hpp"
+#include "strata/sim/gnss_error_model.hpp"
 #include "strata/sim/sensor_mount.hpp"
 
 namespace GeographicLib {
@@ -22,8 +23,6 @@ class LocalCartesian;
 }
 
 namespace strata::sim {
-
-enum class GnssQuality : std::uint8_t { standard, rtk_fixed };
 
 // The antenna phase centre at antenna_mount.p_body_sensor_m on the trajectory's body (its rotation is
 // unused); an epoch stamped t reports the position and velocity at trajectory time t + time_offset_s.
@@ -79,7 +78,7 @@ class UbxGnssEmulator final : public hal::soft::SerialEmulator {
   std::unique_ptr<GeographicLib::LocalCartesian> local_;  // scene mode
   core::Rng rng_;
   std::uint64_t epoch_ = 0;
-  double error_east_m_ = 0.0, error_north_m_ = 0.0, error_up_m_ = 0.0;  // correlated position error
+  GnssPositionError error_;
   std::uint64_t host_bytes_ = 0;
 };
 
