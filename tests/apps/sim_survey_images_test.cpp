@@ -107,6 +107,30 @@ TEST(SimSurveyFrames, GnssErrorHasTheStandardModelsSpreadAndIsSeeded) {
   EXPECT_EQ(plan_sim_survey_frames(*scenario, sim_survey_camera(*scenario), again).value()[5].gnss_error_enu_m.x(), first_errors[0]);
 }
 
+TEST(SimSurveyFrames, TheSurveysMapFrameAtTheFirstTaggedFixIsWhatTheEvaluationConvertsTo) {
+  // strata survey anchors its map at the first frame's tag; strata eval map carries the truth into
+  // that frame through WGS84. There the first camera sits at minus its GNSS error, and every other
+  // camera at its world position minus that error (the frames are 400 m apart at most: the two ENU
+  // frames' tilt moves points by millimetres).
+  const auto scenario = field("survey-100");
+  SimSurveyImagesOptions options;
+  options.seed = kSeed;
+  const auto frames = plan_sim_survey_frames(*scenario, sim_survey_camera(*scenario), options);
+  ASSERT_TRUE(frames.ok());
+  const SimSurveyFrame& first = frames.value().front();
+  const mapper::GeodeticAnchor anchor{first.tagged.latitude_deg, first.tagged.longitude_deg, first.tagged.height_m};
+  const auto map_frames = MapWorldFrames::create(anchor, kSimWorldOrigin);
+  ASSERT_TRUE(map_frames.ok());
+  ASSERT_FALSE(map_frames.value().identity());
+  // To 0.1 mm: the error is in the world's ENU axes, which differ from the map's by ~1e-5 rad.
+  EXPECT_LT((map_frames.value().world_to_map(first.T_world_camera.translation()) + first.gnss_error_enu_m).norm(), 1e-4);
+  const Eigen::Vector3d origin_in_map = map_frames.value().world_to_map(Eigen::Vector3d::Zero());
+  for (const SimSurveyFrame& f : frames.value()) {
+    const Eigen::Vector3d p_map = map_frames.value().world_to_map(f.T_world_camera.translation());
+    EXPECT_LT((p_map - origin_in_map - f.T_world_camera.translation()).norm(), 0.02) << f.file;
+  }
+}
+
 TEST(SimSurveyFrames, NeedASurveyFlight) {
   const auto scenario = field("hover");
   const auto frames = plan_sim_survey_frames(*scenario, sim_survey_camera(*scenario), SimSurveyImagesOptions{});
