@@ -40,6 +40,7 @@ include(record_tests.cmake)
 include(replay_tests.cmake)
 include(mapping_tests.cmake)
 include(eval_map_tests.cmake)
+include(sim_survey_images_tests.cmake)
 
 # strata survey on six real Seneca frames with three broken files among them (where the data is).
 set(seneca ${PROJECT_SOURCE_DIR}/../shared/data/seneca)
