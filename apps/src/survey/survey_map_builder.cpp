@@ -132,16 +132,32 @@ void SurveyMapBuilder::map_frame(const sv::PlacedFrame& frame, const std::vector
     ys_.clear();
     zs_.clear();
     vs_.clear();
+    // A point far off the frame's median height (beyond three times the survey's relief, at least
+    // 20 m) is a false match that two neighbours happened to confirm: one would pull a patch of the
+    // DSM as wide as the surface bridges.
+    zs_.reserve(dense.points.size());
+    for (const sv::DensePoint& p : dense.points) zs_.push_back(p.p_world.z());
+    double median_z = 0.0;
+    if (!zs_.empty()) {
+      std::nth_element(zs_.begin(), zs_.begin() + static_cast<std::ptrdiff_t>(zs_.size() / 2), zs_.end());
+      median_z = zs_[zs_.size() / 2];
+    }
+    zs_.clear();
+    const double max_offset_m = std::max(20.0, 3.0 * settings_.relief_m);
     for (const sv::DensePoint& p : dense.points) {
+      if (std::abs(p.p_world.z() - median_z) > max_offset_m) {
+        ++counts_.height_outliers;
+        continue;
+      }
       xs_.push_back(p.p_world.x());
       ys_.push_back(p.p_world.y());
       zs_.push_back(p.p_world.z());
       vs_.push_back(p.variance_m2);
       cloud_.push_back(p);
+      ++counts_.dense_points;
     }
     counts_.grid_points += dense.counts.grid_points_kept;
     counts_.tie_points += dense.counts.tie_points_kept;
-    counts_.dense_points += dense.points.size();
     surface_.interpolate({xs_, ys_, zs_, vs_});
     surface_.feed(*map_, stamp);
     counts_.dsm_cells += surface_.counts().cells_fed;

@@ -36,6 +36,7 @@ bool survey_map_settings(const estimator::survey::IncrementalReconstruction& rec
 struct SurveyMapCounts {
   std::size_t frames = 0;
   std::size_t dense_points = 0, grid_points = 0, tie_points = 0;
+  std::size_t height_outliers = 0;  // dense points left out of the DSM and the cloud
   std::size_t dsm_cells = 0;
   double dense_s = 0.0, ortho_s = 0.0;
 };

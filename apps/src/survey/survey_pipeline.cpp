@@ -220,6 +220,7 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   report.dense_points = counts.dense_points;
   report.dense_grid_points = counts.grid_points;
   report.dense_tie_points = counts.tie_points;
+  report.dense_height_outliers = counts.height_outliers;
   report.dsm_cells = counts.dsm_cells;
   report.ortho_cells = builder->ortho_cells();
   report.time.dense_s = counts.dense_s;

@@ -46,7 +46,7 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     j << "  \"seam_m\": {\"rms\": " << number(r.seam_rms_m) << ", \"median\": " << number(r.seam_median_m) << ", \"p95\": "
       << number(r.seam_p95_m) << ", \"rays\": " << r.seam_samples << "},\n";
     j << "  \"dense_points\": " << r.dense_points << ",\n  \"dense_grid_points\": " << r.dense_grid_points
-      << ",\n  \"dense_tie_points\": " << r.dense_tie_points << ",\n";
+      << ",\n  \"dense_tie_points\": " << r.dense_tie_points << ",\n  \"dense_height_outliers\": " << r.dense_height_outliers << ",\n";
     j << "  \"dsm_cells_fed\": " << r.dsm_cells << ",\n  \"ortho_cells_written\": " << r.ortho_cells << ",\n";
     j << "  \"mesh\": {\"vertices\": " << r.mesh_vertices << ", \"faces\": " << r.mesh_triangles << "},\n";
     j << "  \"coverage_m2\": {\"dsm\": " << number(r.dsm_area_m2, 0) << ", \"ortho\": " << number(r.ortho_area_m2, 0) << "},\n";
@@ -80,7 +80,8 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     << number(r.pose.gnss_max_horizontal_m, 2) << " m), " << number(r.pose.gnss_rms_vertical_m, 2) << " m vertical RMS |\n";
   m << "| misalignment at seams (ground) | " << number(r.seam_rms_m, 3) << " m RMS, median " << number(r.seam_median_m, 3)
     << " m, 95 % within " << number(r.seam_p95_m, 3) << " m, over " << r.seam_samples << " rays |\n";
-  m << "| dense points (grid / tie) | " << r.dense_points << " (" << r.dense_grid_points << " / " << r.dense_tie_points << ") |\n";
+  m << "| dense points (grid / tie; height outliers left out) | " << r.dense_points << " (" << r.dense_grid_points << " / "
+    << r.dense_tie_points << "; " << r.dense_height_outliers << ") |\n";
   m << "| mesh (the VSLAM paper's points and faces) | " << r.mesh_vertices << " vertices, " << r.mesh_triangles << " faces |\n";
   m << "| covered by the DSM / orthomosaic | " << number(r.dsm_area_m2 / 1e4, 2) << " ha / " << number(r.ortho_area_m2 / 1e4, 2) << " ha |\n";
   m << "| DSM / orthophoto cell updates | " << r.dsm_cells << " / " << r.ortho_cells << " at " << number(r.gsd_m, 2) << " m, EPSG:" << r.epsg << " |\n";
