@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "stage_clock.hpp"
 #include "strata/apps/survey_pipeline.hpp"
 
 namespace strata::apps {
@@ -11,9 +12,7 @@ namespace strata::apps {
 namespace {
 
 namespace sv = estimator::survey;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = StageClock;
 
 mapper::PinholeCamera pinhole_of(const sv::SurveyCamera& c) {
   mapper::PinholeCamera p;

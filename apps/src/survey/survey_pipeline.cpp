@@ -14,6 +14,7 @@
 #include "strata/estimator/survey/image_folder.hpp"
 #include "strata/mapper/export/thumbnail_export.hpp"
 #include "strata/mapper/tile_store.hpp"
+#include "stage_clock.hpp"
 #include "survey_image_cache.hpp"
 #include "survey_map_builder.hpp"
 
@@ -22,9 +23,7 @@ namespace strata::apps {
 namespace {
 
 namespace sv = estimator::survey;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = StageClock;
 
 sv::SurveyCamera nominal_camera(const sv::SurveyImage& image) {
   sv::SurveyCamera c;
