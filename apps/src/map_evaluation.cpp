@@ -361,7 +361,13 @@ core::InitResult<MapEvaluation> evaluate_map(mapper::TileStore& store, const Wor
   auto tile = std::make_unique<mapper::Tile>();
 
   // DSM, tile by tile.
-  std::vector<double> errors;
+  std::vector<double> errors, grid_errors;
+  // A cell holds a 5 m grid node when a multiple of 5 m lies in [its lower edge, + resolution) on both axes.
+  const auto holds_grid_node = [&](std::int64_t index) {
+    const double lower_m = static_cast<double>(index) * grid.resolution_m;
+    const double first_node_m = std::ceil(lower_m / 5.0 - 1e-9) * 5.0;  // the first multiple of 5 m at or above
+    return first_node_m < lower_m + grid.resolution_m - 1e-9;
+  };
   for (const mapper::TileKey key : keys) {
     ++out.dsm.tiles;
     if (store.read(key, *tile) != mapper::TileLoad::loaded) {
@@ -381,6 +387,7 @@ core::InitResult<MapEvaluation> evaluate_map(mapper::TileStore& store, const Wor
         continue;
       }
       errors.push_back(h - frames.world_to_map({p_world.x(), p_world.y(), *z}).z());
+      if (holds_grid_node(c.i) && holds_grid_node(c.j)) grid_errors.push_back(errors.back());
     }
   }
   if (out.dsm.tiles_damaged == out.dsm.tiles) {
@@ -393,6 +400,7 @@ core::InitResult<MapEvaluation> evaluate_map(mapper::TileStore& store, const Wor
     for (std::size_t k = 0; k < events.size(); ++k) out.warnings.push_back(store.describe(events[k]));
   }
   out.dsm.error = error_stats(errors);
+  out.dsm.error_5m_grid = error_stats(grid_errors);
 
   // Check points: the DSM cell under each, and the target in the orthophoto around it.
   const int half_cells = static_cast<int>(std::ceil((options.search_radius_m + FieldWorld::kCheckTargetSide_m) / grid.resolution_m)) + 2;

@@ -102,7 +102,8 @@ std::string to_json(const Args& a, const apps::MapEvaluation& e) {
   j += buf;
   std::snprintf(buf, sizeof buf, ", \"dsm\": {\"tiles\": %zu, \"tiles_damaged\": %zu, \"cells_with_height\": %zu, \"cells_without_truth\": %zu, \"error\": ",
                 e.dsm.tiles, e.dsm.tiles_damaged, e.dsm.cells_with_height, e.dsm.cells_without_truth);
-  j += buf + stats_json(e.dsm.error) + ", \"check_points\": " + stats_json(e.check_dz) + "}";
+  j += buf + stats_json(e.dsm.error) + ", \"error_5m_grid\": " + stats_json(e.dsm.error_5m_grid) + ", \"check_points\": " +
+       stats_json(e.check_dz) + "}";
   std::snprintf(buf, sizeof buf,
                 ", \"ortho\": {\"check_points\": %zu, \"in_coverage\": %zu, \"found\": %zu, \"rmse_m\": %.6f, \"rmse_x_m\": %.6f, "
                 "\"rmse_y_m\": %.6f, \"mean_dx_m\": %.6f, \"mean_dy_m\": %.6f}",
@@ -148,6 +149,7 @@ void print_text(const Args& a, const apps::MapEvaluation& e) {
   std::printf("DSM: %zu tiles (%zu damaged), %zu cells with a height, %zu without a world surface under them\n", e.dsm.tiles,
               e.dsm.tiles_damaged, e.dsm.cells_with_height, e.dsm.cells_without_truth);
   print_stats("DSM cells", e.dsm.error);
+  print_stats("DSM on a 5 m grid", e.dsm.error_5m_grid);
   if (e.points.empty()) return;
   print_stats("DSM at check points", e.check_dz);
   std::printf("\n  id   truth x    truth y    DSM dz    found x    found y      dx      dy   score  result\n");

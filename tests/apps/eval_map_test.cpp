@@ -177,6 +177,12 @@ TEST_F(EvalMapTest, RecoversDsmBiasAndRmseAndOrthoShift) {
   EXPECT_NEAR(e.dsm.error.p95_abs_m, expected.p95_abs_m, 1e-6);
   EXPECT_NEAR(e.dsm.error.mean_m, kBias_m, 0.05);
   EXPECT_NEAR(e.dsm.error.rmse_m, std::hypot(kBias_m, kNoise_m), 0.05);
+  // On the 5 m grid: about one cell in (5 m / resolution)^2, with the same bias.
+  const double grid_share = std::pow(kRes_m / 5.0, 2);
+  EXPECT_NEAR(static_cast<double>(e.dsm.error_5m_grid.count), static_cast<double>(expected.count) * grid_share,
+              0.3 * static_cast<double>(expected.count) * grid_share + 2.0);
+  EXPECT_GT(e.dsm.error_5m_grid.count, 0u);
+  EXPECT_NEAR(e.dsm.error_5m_grid.mean_m, kBias_m, 0.3);
   ASSERT_EQ(e.check_dz.count, 1u);
   ASSERT_TRUE(e.points[0].dsm_dz_m.has_value());
   // The cell centre's error, seen from the target centre up to 0.11 m away on gently sloping ground.

@@ -77,6 +77,9 @@ struct DsmEvaluation {
   std::size_t cells_with_height = 0;
   std::size_t cells_without_truth = 0;  // no world surface under them (outside the world's area)
   ErrorStats error;                     // over cells with a height and a truth
+  // The same at the cells holding the nodes of a 5 m grid in the map frame (OpenREALM's vertical
+  // accuracy is given on such a grid): one sample per 25 m^2, whatever the map's resolution.
+  ErrorStats error_5m_grid;
 };
 
 struct CheckPointResult {
