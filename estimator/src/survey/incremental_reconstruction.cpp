@@ -302,8 +302,11 @@ class Reconstruction final : public IncrementalReconstruction {
   // The new frame's pose from the verified motion to a placed frame j; the motion's length from GNSS.
   void place_relative(std::size_t f, std::size_t j, const PairLink& link, const Frame& frame) {
     // verify_pair gives x_j = R x_new + t (a = new, b = j): invert to the new frame's pose.
-    const Eigen::Matrix3d R_new_j = link.verification.R_b_a.transpose();
-    const Eigen::Vector3d t_new_j = -R_new_j * link.verification.t_b_a;
+    // The inverse built from the quaternion: GCC's -O1 -Wmaybe-uninitialized misreads Eigen's aliasing
+    // check on a transposed 3x3 here (debug preset).
+    const Eigen::Quaterniond q_new_j = Eigen::Quaterniond(link.verification.R_b_a).conjugate();
+    const Eigen::Matrix3d R_new_j = q_new_j.toRotationMatrix();
+    const Eigen::Vector3d t_new_j = -(q_new_j * link.verification.t_b_a);
     double scale_m = last_baseline_m_;
     if (frame.has_gnss && frames_[j].has_gnss) scale_m = (frame.gnss_enu_m - frames_[j].gnss_enu_m).norm();
     const Eigen::Matrix3d R_cw = R_new_j * R_camera_world(j);
