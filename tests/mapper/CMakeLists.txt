@@ -10,3 +10,6 @@ include(export_tests.cmake)
 strata_add_test(mapper_long_survey_test SOURCES long_survey_test.cpp DEPS strata::mapper PORTABLE)
 # fork() and SIGKILL of a mapping child: native only (under qemu-user the child never reports back).
 strata_add_test(mapper_crash_restart_test SOURCES crash_restart_test.cpp DEPS strata::mapper)
+# The resampling exports' interpolated verticals against GeographicLib's exact transform (no tools).
+strata_add_test(mapper_block_verticals_test SOURCES block_verticals_test.cpp
+  DEPS strata::mapper strata::geographiclib INCLUDES ${PROJECT_SOURCE_DIR}/mapper/src/export PORTABLE)

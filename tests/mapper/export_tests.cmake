@@ -25,6 +25,13 @@ if(strata_mapper_has_gdal)
   strata_add_test(mapper_mesh_export_test SOURCES mesh_export_test.cpp
     DEPS strata::mapper strata::geographiclib DEFINITIONS ${strata_export_test_definitions})
 
+  # The resampling exports' speed: the per-pixel exact transform (the baseline) against interpolated
+  # verticals, and whole GeoTIFF and XYZ exports.
+  strata_add_benchmark(bench_mapper_export SOURCES bench_mapper_export.cpp DEPS strata::mapper strata::geographiclib)
+  if(TARGET bench_mapper_export)
+    target_include_directories(bench_mapper_export PRIVATE ${PROJECT_SOURCE_DIR}/mapper/src/export)
+  endif()
+
   find_package(GDAL CONFIG QUIET)
   if(NOT GDAL_FOUND)
     find_package(GDAL QUIET)

@@ -13,6 +13,7 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include "block_verticals.hpp"
 #include "gdal_support.hpp"
 #include "map_projection.hpp"
 #include "map_sampler.hpp"
@@ -56,16 +57,15 @@ int CPL_STDCALL relay_progress(double complete, const char*, void* data) {
 class BlockSampler {
  public:
   BlockSampler(const MapProjection& projection, MapSampler& sampler, const UtmRaster& raster)
-      : projection_(projection), sampler_(sampler), raster_(raster) {}
+      : projection_(projection), sampler_(sampler), raster_(raster), node_step_px_(exporting::BlockVerticals::node_step_px(raster.pixel_m, kBlockPx)) {}
 
   std::size_t dsm(int col0, int row0, int w, int h, std::vector<float>& out) {
+    const exporting::BlockVerticals verticals = block_verticals(col0, row0);
     std::size_t valid = 0;
     for (int r = 0; r < h; ++r) {
       double guess = projection_.georeference().anchor.height_m;
       for (int c = 0; c < w; ++c) {
-        double lat = 0.0, lon = 0.0;
-        projection_.geodetic_from_utm(raster_.easting_m(col0 + c), raster_.northing_m(row0 + r), lat, lon);
-        const exporting::SurfacePoint p = exporting::surface_point(projection_, sampler_, lat, lon, guess);
+        const exporting::SurfacePoint p = exporting::surface_point(verticals.at(c, r), sampler_, guess);
         float& v = out[static_cast<std::size_t>(r * w + c)];
         v = std::numeric_limits<float>::quiet_NaN();
         if (std::isnan(p.z_m)) continue;
@@ -78,13 +78,12 @@ class BlockSampler {
   }
 
   std::size_t rgba(int col0, int row0, int w, int h, std::vector<std::uint8_t>& out) {
+    const exporting::BlockVerticals verticals = block_verticals(col0, row0);
     std::size_t valid = 0;
     for (int r = 0; r < h; ++r) {
       double guess = projection_.georeference().anchor.height_m;
       for (int c = 0; c < w; ++c) {
-        double lat = 0.0, lon = 0.0;
-        projection_.geodetic_from_utm(raster_.easting_m(col0 + c), raster_.northing_m(row0 + r), lat, lon);
-        const exporting::SurfacePoint p = exporting::surface_point(projection_, sampler_, lat, lon, guess);
+        const exporting::SurfacePoint p = exporting::surface_point(verticals.at(c, r), sampler_, guess);
         if (!std::isnan(p.z_m)) guess = p.height_m;
         std::uint8_t* px = &out[4 * static_cast<std::size_t>(r * w + c)];
         std::array<std::uint8_t, 3> rgb{};
@@ -100,9 +99,18 @@ class BlockSampler {
   }
 
  private:
+  // Exact every node_step_px_ pixels from the block's first pixel centre to kBlockPx further right and
+  // down (past the raster's edge for its last blocks), interpolated in between.
+  exporting::BlockVerticals block_verticals(int col0, int row0) const {
+    return exporting::BlockVerticals(projection_, kBlockPx, node_step_px_, [&](int c, int r, double& lat, double& lon) {
+      projection_.geodetic_from_utm(raster_.easting_m(col0 + c), raster_.northing_m(row0 + r), lat, lon);
+    });
+  }
+
   const MapProjection& projection_;
   MapSampler& sampler_;
   const UtmRaster& raster_;
+  int node_step_px_;
 };
 
 core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::filesystem::path& path, Layer layer,
@@ -204,6 +212,9 @@ core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::file
   CPLStringList options;
   options.SetNameValue("BLOCKSIZE", "256");
   options.SetNameValue("COMPRESS", "DEFLATE");
+  // Level 4, not GDAL's 6: on a 5 000 px survey orthophoto the COG copy takes 1.9 s instead of 3.2 s
+  // (DEFLATE was 37 % of the export) for a file 3 % larger; on its DSM, under 2 % larger.
+  options.SetNameValue("LEVEL", "4");
   options.SetNameValue("PREDICTOR", dsm ? "FLOATING_POINT" : "STANDARD");
   options.SetNameValue("BIGTIFF", "IF_SAFER");
   options.SetNameValue("OVERVIEWS", "AUTO");

@@ -3,6 +3,8 @@
 // anchor, GeographicLib::LocalCartesian) to and from WGS84, and WGS84 to and from the UTM grid of the
 // anchor's zone and hemisphere, extended across zone and equator boundaries (a map never switches
 // zone halfway). Export time only: GeographicLib may be slow, never wrong.
+#include <array>
+
 #include <GeographicLib/LocalCartesian.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
 
@@ -26,6 +28,9 @@ class MapProjection {
     local_.Reverse(x_m, y_m, z_m, g.latitude_deg, g.longitude_deg, g.height_m);
     return g;
   }
+  // The vertical through (latitude, longitude): the map-frame point at ellipsoidal height 0 and the
+  // unit normal there (LocalCartesian's rotation from that point's ENU to the map frame, its up column).
+  void enu_vertical(double latitude_deg, double longitude_deg, std::array<double, 3>& base_m, std::array<double, 3>& up) const;
   void utm_from_geodetic(double latitude_deg, double longitude_deg, double& easting_m, double& northing_m) const;
   void geodetic_from_utm(double easting_m, double northing_m, double& latitude_deg, double& longitude_deg) const;
 

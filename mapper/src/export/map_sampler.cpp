@@ -7,7 +7,8 @@
 namespace strata::mapper::exporting {
 
 MapSampler::MapSampler(TileStore& store, std::size_t cache_tiles)
-    : store_(store), geometry_(store.geometry()), keys_(store.list_tiles()), cache_(std::max<std::size_t>(cache_tiles, 4)) {
+    : store_(store), geometry_(store.geometry()), keys_(store.list_tiles()), cache_(std::max<std::size_t>(cache_tiles, 4)),
+      inv_resolution_(1.0 / geometry_.resolution_m) {
   for (const TileKey& k : keys_) stored_.emplace(k, Stored::yes);
 }
 
@@ -25,9 +26,15 @@ EnuBox MapSampler::bounds() const {
 
 const Tile* MapSampler::tile(TileKey key) {
   ++clock_;
+  // Consecutive samples are nearly always in the tile of the previous one.
+  if (last_ != nullptr && last_->key == key) {
+    last_->last_use = clock_;
+    return last_->tile.get();
+  }
   for (Cached& c : cache_) {
     if (c.tile && c.key == key) {
       c.last_use = clock_;
+      last_ = &c;
       return c.tile.get();
     }
   }
@@ -37,6 +44,7 @@ const Tile* MapSampler::tile(TileKey key) {
     if (!a.tile || !b.tile) return !a.tile && b.tile;  // empty slots first
     return a.last_use < b.last_use;
   });
+  if (last_ == &victim) last_ = nullptr;
   if (!victim.tile) victim.tile = std::make_unique<Tile>();
   if (store_.read(key, *victim.tile) != TileLoad::loaded) {
     // The store reported it (and set the file aside); it stays unobserved for the rest of the export.
@@ -47,23 +55,33 @@ const Tile* MapSampler::tile(TileKey key) {
   }
   victim.key = key;
   victim.last_use = clock_;
+  last_ = &victim;
   return victim.tile.get();
 }
 
 MapSampler::Neighbourhood MapSampler::neighbourhood(double x_m, double y_m) {
   Neighbourhood n;
   // Cell centres sit at (i + 0.5) * res: the four around the point start at floor(x / res - 0.5).
-  const double u = x_m / geometry_.resolution_m - 0.5, v = y_m / geometry_.resolution_m - 0.5;
-  const double fu = u - std::floor(u), fv = v - std::floor(v);
-  const CellIndex c0{static_cast<std::int64_t>(std::floor(u)), static_cast<std::int64_t>(std::floor(v))};
+  const double u = x_m * inv_resolution_ - 0.5, v = y_m * inv_resolution_ - 0.5;
+  const CellIndex c0{floor_to_int(u), floor_to_int(v)};
+  const double fu = u - static_cast<double>(c0.i), fv = v - static_cast<double>(c0.j);
   const TileKey first = tile_of(c0);
   const Tile* first_tile = tile(first);
+  const int first_offset = offset_in_tile(c0);
+  // All four in the first cell's tile unless it is on the tile's last column or row.
+  const bool one_tile = first_offset % kTileEdgeCells != kTileEdgeCells - 1 && first_offset / kTileEdgeCells != kTileEdgeCells - 1;
   for (int k = 0; k < 4; ++k) {
-    const CellIndex c{c0.i + (k & 1), c0.j + (k >> 1)};
-    const TileKey key = tile_of(c);
-    n.tile[static_cast<std::size_t>(k)] = key == first ? first_tile : tile(key);
-    n.offset[static_cast<std::size_t>(k)] = offset_in_tile(c);
-    n.weight[static_cast<std::size_t>(k)] = ((k & 1) != 0 ? fu : 1.0 - fu) * ((k >> 1) != 0 ? fv : 1.0 - fv);
+    const auto s = static_cast<std::size_t>(k);
+    if (one_tile) {
+      n.tile[s] = first_tile;
+      n.offset[s] = first_offset + (k & 1) + (k >> 1) * kTileEdgeCells;
+    } else {
+      const CellIndex c{c0.i + (k & 1), c0.j + (k >> 1)};
+      const TileKey key = tile_of(c);
+      n.tile[s] = key == first ? first_tile : tile(key);
+      n.offset[s] = offset_in_tile(c);
+    }
+    n.weight[s] = ((k & 1) != 0 ? fu : 1.0 - fu) * ((k >> 1) != 0 ? fv : 1.0 - fv);
   }
   n.inside = (fu >= 0.5 ? 1 : 0) + (fv >= 0.5 ? 2 : 0);
   return n;

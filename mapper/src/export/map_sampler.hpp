@@ -23,6 +23,8 @@ class MapSampler {
  public:
   static constexpr std::size_t kDefaultCacheTiles = 8;
   explicit MapSampler(TileStore& store, std::size_t cache_tiles = kDefaultCacheTiles);
+  MapSampler(const MapSampler&) = delete;
+  MapSampler& operator=(const MapSampler&) = delete;
 
   std::size_t tiles() const { return keys_.size(); }
   std::size_t tiles_damaged() const { return tiles_damaged_; }
@@ -59,7 +61,9 @@ class MapSampler {
   GridGeometry geometry_;
   std::vector<TileKey> keys_;
   std::unordered_map<TileKey, Stored, TileKeyHash> stored_;
-  std::vector<Cached> cache_;
+  std::vector<Cached> cache_;  // never resized: last_ points into it
+  Cached* last_ = nullptr;     // the entry the previous lookup found
+  double inv_resolution_;
   std::uint64_t clock_ = 0;
   std::size_t tiles_damaged_ = 0;
 };

@@ -40,7 +40,11 @@ bool encode_png_tile(std::span<const std::uint8_t> rgba, std::vector<std::uint8_
   src->GetRasterBand(4)->SetColorInterpretation(GCI_AlphaBand);
   static std::atomic<unsigned> counter{0};
   const std::string name = "/vsimem/strata_web_tile_" + std::to_string(counter++) + ".png";
-  std::unique_ptr<GDALDataset, DatasetCloser> out(png_driver->CreateCopy(name.c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
+  // zlib level 4 instead of GDAL's 6: 2.6x faster on orthophoto tiles for 6 % more bytes (measured on a
+  // survey's 200 base-zoom tiles: 14 ms against 5.3 ms a tile); encoding was 40 % of the XYZ export.
+  const char* const options[] = {"ZLEVEL=4", nullptr};
+  std::unique_ptr<GDALDataset, DatasetCloser> out(
+      png_driver->CreateCopy(name.c_str(), src.get(), FALSE, const_cast<char**>(options), nullptr, nullptr));
   if (!out) {
     error = errors.last_error();
     return false;

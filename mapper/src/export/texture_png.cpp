@@ -44,7 +44,10 @@ bool write_png_rgb(const std::filesystem::path& path, int width_px, int height_p
       return false;
     }
   }
-  std::unique_ptr<GDALDataset, DatasetCloser> out(png->CreateCopy(path.c_str(), src.get(), FALSE, nullptr, nullptr, nullptr));
+  // zlib level 4, as the web tiles (png_encoder.cpp): a third of level 6's time for a few % more bytes.
+  const char* const create_options[] = {"ZLEVEL=4", nullptr};
+  std::unique_ptr<GDALDataset, DatasetCloser> out(
+      png->CreateCopy(path.c_str(), src.get(), FALSE, const_cast<char**>(create_options), nullptr, nullptr));
   if (!out) {
     error = errors.last_error();
     return false;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "block_verticals.hpp"
 #include "map_projection.hpp"
 #include "map_sampler.hpp"
 #include "png_encoder.hpp"
@@ -34,6 +35,7 @@ class PyramidRenderer {
         base_(base),
         progress_(progress),
         base_tiles_(base_tiles),
+        node_step_px_(BlockVerticals::node_step_px(metres_per_pixel(base_zoom, projection.georeference().anchor.latitude_deg), kWebTilePx)),
         levels_(static_cast<std::size_t>(base_zoom - min_zoom + 1), std::vector<std::uint8_t>(kTileBytes)) {}
 
   // Renders tile (z, x, y) into its level's buffer and writes it if any pixel is observed; false with
@@ -74,13 +76,17 @@ class PyramidRenderer {
 
  private:
   bool sample(int tx, int ty, std::vector<std::uint8_t>& out) {
+    // The verticals exactly every node_step_px_ pixels from the tile's first pixel centre to the next
+    // tiles' first, interpolated in between.
+    const BlockVerticals verticals(projection_, kWebTilePx, node_step_px_, [&](int c, int r, double& lat, double& lon) {
+      lat = latitude_of_px(static_cast<double>(ty) * kWebTilePx + r + 0.5, base_zoom_);
+      lon = longitude_of_px(static_cast<double>(tx) * kWebTilePx + c + 0.5, base_zoom_);
+    });
     bool any = false;
     for (int py = 0; py < kWebTilePx; ++py) {
-      const double lat = latitude_of_px(ty * static_cast<double>(kWebTilePx) + py + 0.5, base_zoom_);
       double guess = projection_.georeference().anchor.height_m;
       for (int px = 0; px < kWebTilePx; ++px) {
-        const double lon = longitude_of_px(tx * static_cast<double>(kWebTilePx) + px + 0.5, base_zoom_);
-        const SurfacePoint p = surface_point(projection_, sampler_, lat, lon, guess);
+        const SurfacePoint p = surface_point(verticals.at(px, py), sampler_, guess);
         if (!std::isnan(p.z_m)) guess = p.height_m;
         std::uint8_t* o = &out[4 * static_cast<std::size_t>(py * kWebTilePx + px)];
         std::array<std::uint8_t, 3> rgb{};
@@ -128,6 +134,7 @@ class PyramidRenderer {
   const ExportProgress& progress_;
   std::size_t base_tiles_;
   std::size_t base_done_ = 0;
+  int node_step_px_;
   std::vector<std::vector<std::uint8_t>> levels_;  // one tile buffer per zoom level
   std::vector<std::uint8_t> png_;
   std::string error_;

@@ -9,6 +9,9 @@
 // rotated against the UTM grid by the meridian convergence, so every output pixel centre is taken
 // UTM -> WGS84 -> map frame and sampled there (DSM bilinear where all four neighbouring cells are
 // observed, else the cell containing the point, else nodata; orthophoto bilinear over coloured cells).
+// The vertical through each pixel centre is computed exactly at nodes at most 25.6 m apart (each
+// 256 px block's corners at 0.1 m) and interpolated bilinearly between: within 0.1 mm of the exact
+// transform (measured: 0.026 mm at worst).
 // A map without an anchor cannot be georeferenced: the export refuses it (config_error).
 //
 // Memory: tiles are read into an 8-tile cache and the output is sampled in 256 x 256 blocks into a
