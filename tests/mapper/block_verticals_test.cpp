@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "web_mercator.hpp"
 
@@ -48,11 +49,18 @@ double max_deviation_m(const MapProjection& projection, const GeographicLib::Loc
   const int step = BlockVerticals::node_step_px(pixel_m, kSpanPx);
   const BlockVerticals verticals(projection, kSpanPx, step, geodetic);
   double worst = 0.0;
-  for (int r = 0; r < kSpanPx; ++r) {
-    for (int c = 0; c < kSpanPx; ++c) {
+  std::vector<Vertical> row(kSpanPx + 1);
+  for (int r = 0; r <= kSpanPx; ++r) {
+    verticals.row(r, row);  // what the exports use
+    for (int c = 0; c <= kSpanPx; ++c) {
       double lat = 0.0, lon = 0.0;
       geodetic(c, r, lat, lon);
-      const Vertical v = verticals.at(c, r);
+      const Vertical& v = row[static_cast<std::size_t>(c)];
+      const Vertical single = verticals.at(c, r);
+      for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_NEAR(single.base_m[k], v.base_m[k], 1e-9) << c << ", " << r;
+        EXPECT_NEAR(single.up[k], v.up[k], 1e-12) << c << ", " << r;
+      }
       for (const double h : kHeights_m) {
         double x = 0.0, y = 0.0, z = 0.0;
         local.Forward(lat, lon, h, x, y, z);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "map_projection.hpp"
@@ -57,23 +58,51 @@ class BlockVerticals {
     }
   }
 
-  // The vertical through pixel (col, row) of the block, 0 <= col, row <= span.
-  Vertical at(int col, int row) const {
+  // The vertical through pixel (col, pixel_row) of the block, 0 <= col, pixel_row <= span.
+  Vertical at(int col, int pixel_row) const {
     const int last = nodes_per_side_ - 2;
-    const int nc = std::min(col / step_px_, last), nr = std::min(row / step_px_, last);
-    const double u = (col - nc * step_px_) * inv_step_, v = (row - nr * step_px_) * inv_step_;
-    const double w[4] = {(1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v};
-    const Vertical* n[4] = {&node(nc, nr), &node(nc + 1, nr), &node(nc, nr + 1), &node(nc + 1, nr + 1)};
-    Vertical out;
-    for (std::size_t k = 0; k < 3; ++k) {
-      out.base_m[k] = w[0] * n[0]->base_m[k] + w[1] * n[1]->base_m[k] + w[2] * n[2]->base_m[k] + w[3] * n[3]->base_m[k];
-      out.up[k] = w[0] * n[0]->up[k] + w[1] * n[1]->up[k] + w[2] * n[2]->up[k] + w[3] * n[3]->up[k];
+    const int nc = std::min(col / step_px_, last), nr = std::min(pixel_row / step_px_, last);
+    const double u = (col - nc * step_px_) * inv_step_, v = (pixel_row - nr * step_px_) * inv_step_;
+    return lerp(lerp(node(nc, nr), node(nc, nr + 1), v), lerp(node(nc + 1, nr), node(nc + 1, nr + 1), v), u);
+  }
+
+  // The verticals of row pixel_row, columns 0 .. out.size() - 1 (at most span + 1): the same values
+  // as at(), for a few multiply-adds a pixel.
+  void row(int pixel_row, std::span<Vertical> out) const {
+    const int nr = std::min(pixel_row / step_px_, nodes_per_side_ - 2);
+    const double v = (pixel_row - nr * step_px_) * inv_step_;
+    Vertical left = lerp(node(0, nr), node(0, nr + 1), v);
+    for (int nc = 0; nc + 1 < nodes_per_side_; ++nc) {
+      const Vertical right = lerp(node(nc + 1, nr), node(nc + 1, nr + 1), v);
+      const int first = nc * step_px_, end = std::min(static_cast<int>(out.size()), nc + 1 == nodes_per_side_ - 1 ? first + step_px_ + 1 : first + step_px_);
+      // Stepped by additions: 256 steps add a rounding error of 1e-11 m.
+      Vertical step;
+      for (std::size_t k = 0; k < 3; ++k) {
+        step.base_m[k] = (right.base_m[k] - left.base_m[k]) * inv_step_;
+        step.up[k] = (right.up[k] - left.up[k]) * inv_step_;
+      }
+      Vertical at_col = left;
+      for (int col = first; col < end; ++col) {
+        out[static_cast<std::size_t>(col)] = at_col;
+        for (std::size_t k = 0; k < 3; ++k) {
+          at_col.base_m[k] += step.base_m[k];
+          at_col.up[k] += step.up[k];
+        }
+      }
+      left = right;
     }
-    return out;
   }
 
  private:
   const Vertical& node(int c, int r) const { return nodes_[static_cast<std::size_t>(r * nodes_per_side_ + c)]; }
+  static Vertical lerp(const Vertical& a, const Vertical& b, double t) {
+    Vertical out;
+    for (std::size_t k = 0; k < 3; ++k) {
+      out.base_m[k] = a.base_m[k] + t * (b.base_m[k] - a.base_m[k]);
+      out.up[k] = a.up[k] + t * (b.up[k] - a.up[k]);
+    }
+    return out;
+  }
 
   int step_px_, nodes_per_side_;
   double inv_step_;

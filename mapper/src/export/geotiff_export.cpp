@@ -5,10 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
 
+#include <cpl_conv.h>
 #include <cpl_string.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
@@ -63,9 +65,10 @@ class BlockSampler {
     const exporting::BlockVerticals verticals = block_verticals(col0, row0);
     std::size_t valid = 0;
     for (int r = 0; r < h; ++r) {
+      verticals.row(r, std::span(row_verticals_).first(static_cast<std::size_t>(w)));
       double guess = projection_.georeference().anchor.height_m;
       for (int c = 0; c < w; ++c) {
-        const exporting::SurfacePoint p = exporting::surface_point(verticals.at(c, r), sampler_, guess);
+        const exporting::SurfacePoint p = exporting::surface_point(row_verticals_[static_cast<std::size_t>(c)], sampler_, guess);
         float& v = out[static_cast<std::size_t>(r * w + c)];
         v = std::numeric_limits<float>::quiet_NaN();
         if (std::isnan(p.z_m)) continue;
@@ -81,9 +84,10 @@ class BlockSampler {
     const exporting::BlockVerticals verticals = block_verticals(col0, row0);
     std::size_t valid = 0;
     for (int r = 0; r < h; ++r) {
+      verticals.row(r, std::span(row_verticals_).first(static_cast<std::size_t>(w)));
       double guess = projection_.georeference().anchor.height_m;
       for (int c = 0; c < w; ++c) {
-        const exporting::SurfacePoint p = exporting::surface_point(verticals.at(c, r), sampler_, guess);
+        const exporting::SurfacePoint p = exporting::surface_point(row_verticals_[static_cast<std::size_t>(c)], sampler_, guess);
         if (!std::isnan(p.z_m)) guess = p.height_m;
         std::uint8_t* px = &out[4 * static_cast<std::size_t>(r * w + c)];
         std::array<std::uint8_t, 3> rgb{};
@@ -111,6 +115,7 @@ class BlockSampler {
   MapSampler& sampler_;
   const UtmRaster& raster_;
   int node_step_px_;
+  std::vector<exporting::Vertical> row_verticals_ = std::vector<exporting::Vertical>(kBlockPx);
 };
 
 core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::filesystem::path& path, Layer layer,
@@ -143,8 +148,10 @@ core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::file
   scratch_options.SetNameValue("TILED", "YES");
   scratch_options.SetNameValue("BLOCKXSIZE", "256");
   scratch_options.SetNameValue("BLOCKYSIZE", "256");
-  scratch_options.SetNameValue("COMPRESS", "DEFLATE");
-  scratch_options.SetNameValue("ZLEVEL", "1");
+  // ZSTD level 1: on a 5 000 px orthophoto half the time of DEFLATE level 1 to write, less to read back,
+  // for a file 9 % larger (still a quarter of the raw raster).
+  scratch_options.SetNameValue("COMPRESS", "ZSTD");
+  scratch_options.SetNameValue("ZSTD_LEVEL", "1");
   scratch_options.SetNameValue("BIGTIFF", "IF_SAFER");
   if (!dsm) {
     scratch_options.SetNameValue("PHOTOMETRIC", "RGB");
@@ -221,7 +228,13 @@ core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::file
   // Averages skip nodata (DSM) and weigh by alpha (orthophoto); cubic would smear NaN and edges.
   options.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
   ProgressRelay relay{&progress, blocks, cog_span, total};
+  // The driver's temporary overview file uncompressed (GDAL's default is ZSTD): 0.4 s less on a 5 000 px
+  // orthophoto for a short-lived file of a third of the raster's raw size. Thread-local, and only
+  // for this copy.
+  const std::string previous_tmp = CPLGetThreadLocalConfigOption("COG_TMP_COMPRESSION", "");
+  CPLSetThreadLocalConfigOption("COG_TMP_COMPRESSION", "NONE");
   Dataset out(cog->CreateCopy(partial.c_str(), ds.get(), FALSE, options.List(), relay_progress, &relay));
+  CPLSetThreadLocalConfigOption("COG_TMP_COMPRESSION", previous_tmp.empty() ? nullptr : previous_tmp.c_str());
   if (!out) return discard("COG driver: " + errors.last_error());
   out.reset();
   ds.reset();

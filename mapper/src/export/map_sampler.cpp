@@ -59,8 +59,13 @@ const Tile* MapSampler::tile(TileKey key) {
   return victim.tile.get();
 }
 
-MapSampler::Neighbourhood MapSampler::neighbourhood(double x_m, double y_m) {
-  Neighbourhood n;
+const MapSampler::Neighbourhood& MapSampler::neighbourhood(double x_m, double y_m) {
+  // The exports ask for the colour at the point whose height they just sampled: no tile was loaded
+  // (or evicted) since, so the same cells serve.
+  if (x_m == last_x_m_ && y_m == last_y_m_) return last_neighbourhood_;
+  last_x_m_ = x_m;
+  last_y_m_ = y_m;
+  Neighbourhood& n = last_neighbourhood_;
   // Cell centres sit at (i + 0.5) * res: the four around the point start at floor(x / res - 0.5).
   const double u = x_m * inv_resolution_ - 0.5, v = y_m * inv_resolution_ - 0.5;
   const CellIndex c0{floor_to_int(u), floor_to_int(v)};
@@ -89,7 +94,7 @@ MapSampler::Neighbourhood MapSampler::neighbourhood(double x_m, double y_m) {
 
 double MapSampler::height_m(double x_m, double y_m) {
   if (!geometry_.in_range(x_m, y_m)) return std::numeric_limits<double>::quiet_NaN();
-  const Neighbourhood n = neighbourhood(x_m, y_m);
+  const Neighbourhood& n = neighbourhood(x_m, y_m);
   double sum = 0.0;
   int observed = 0;
   for (std::size_t k = 0; k < 4; ++k) {
@@ -109,7 +114,7 @@ double MapSampler::height_m(double x_m, double y_m) {
 
 bool MapSampler::colour(double x_m, double y_m, std::array<std::uint8_t, 3>& rgb) {
   if (!geometry_.in_range(x_m, y_m)) return false;
-  const Neighbourhood n = neighbourhood(x_m, y_m);
+  const Neighbourhood& n = neighbourhood(x_m, y_m);
   auto coloured = [&](std::size_t k) { return n.tile[k] != nullptr && n.tile[k]->ortho.nadir_quality[static_cast<std::size_t>(n.offset[k])] > 0; };
   if (!coloured(static_cast<std::size_t>(n.inside))) return false;
   std::array<double, 3> sum{};
@@ -121,7 +126,8 @@ bool MapSampler::colour(double x_m, double y_m, std::array<std::uint8_t, 3>& rgb
     weight += n.weight[k];
   }
   // The inside cell's weight is at least 1/4, so weight > 0.
-  for (std::size_t b = 0; b < 3; ++b) rgb[b] = static_cast<std::uint8_t>(std::lround(std::clamp(sum[b] / weight, 0.0, 255.0)));
+  // Rounded half up (the mean of values in 0..255 is never negative): lround is a libm call.
+  for (std::size_t b = 0; b < 3; ++b) rgb[b] = static_cast<std::uint8_t>(std::min(sum[b] / weight, 255.0) + 0.5);
   return true;
 }
 

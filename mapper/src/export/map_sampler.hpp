@@ -6,6 +6,7 @@
 // once and reads as unobserved from then on.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -55,7 +56,7 @@ class MapSampler {
     std::array<double, 4> weight{};
     int inside = 0;
   };
-  Neighbourhood neighbourhood(double x_m, double y_m);
+  const Neighbourhood& neighbourhood(double x_m, double y_m);
 
   TileStore& store_;
   GridGeometry geometry_;
@@ -63,6 +64,8 @@ class MapSampler {
   std::unordered_map<TileKey, Stored, TileKeyHash> stored_;
   std::vector<Cached> cache_;  // never resized: last_ points into it
   Cached* last_ = nullptr;     // the entry the previous lookup found
+  double last_x_m_ = std::numeric_limits<double>::quiet_NaN(), last_y_m_ = std::numeric_limits<double>::quiet_NaN();
+  Neighbourhood last_neighbourhood_;  // of (last_x_m_, last_y_m_)
   double inv_resolution_;
   std::uint64_t clock_ = 0;
   std::size_t tiles_damaged_ = 0;

@@ -84,9 +84,10 @@ class PyramidRenderer {
     });
     bool any = false;
     for (int py = 0; py < kWebTilePx; ++py) {
+      verticals.row(py, row_verticals_);
       double guess = projection_.georeference().anchor.height_m;
       for (int px = 0; px < kWebTilePx; ++px) {
-        const SurfacePoint p = surface_point(verticals.at(px, py), sampler_, guess);
+        const SurfacePoint p = surface_point(row_verticals_[static_cast<std::size_t>(px)], sampler_, guess);
         if (!std::isnan(p.z_m)) guess = p.height_m;
         std::uint8_t* o = &out[4 * static_cast<std::size_t>(py * kWebTilePx + px)];
         std::array<std::uint8_t, 3> rgb{};
@@ -135,6 +136,7 @@ class PyramidRenderer {
   std::size_t base_tiles_;
   std::size_t base_done_ = 0;
   int node_step_px_;
+  std::vector<Vertical> row_verticals_ = std::vector<Vertical>(kWebTilePx);
   std::vector<std::vector<std::uint8_t>> levels_;  // one tile buffer per zoom level
   std::vector<std::uint8_t> png_;
   std::string error_;

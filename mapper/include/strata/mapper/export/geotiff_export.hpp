@@ -16,8 +16,9 @@
 //
 // Memory: tiles are read into an 8-tile cache and the output is sampled in 256 x 256 blocks into a
 // temporary tiled GeoTIFF beside the output, from which GDAL's COG driver writes the file with its
-// overviews; GDAL's block cache (GDAL_CACHEMAX) bounds the rest. Disk: the temporary file (DEFLATE)
-// plus the COG driver's overview scratch, about a third of the output; both are removed.
+// overviews; GDAL's block cache (GDAL_CACHEMAX) bounds the rest. Disk: the temporary file (ZSTD, about
+// a quarter of the raw raster) plus the COG driver's uncompressed overview scratch (a third of the raw
+// raster); both are removed.
 #include <cstddef>
 #include <filesystem>
 

@@ -11,7 +11,7 @@
 //    the map frame. Faces are counter-clockwise seen from above.
 //  - The texture `<stem>_texture.png` is the orthophoto over the mesh's extent, one pixel per cell (or
 //    per 2^k x 2^k cells, the mean of the coloured ones, to stay within max_texture_px), grey where no
-//    view coloured the map; a vertex at cell (i, j) has u = (i + 0.5 - i0) / W, v = (j + 0.5 - j0) / H
+//    view coloured the map (zlib level 4); a vertex at cell (i, j) has u = (i + 0.5 - i0) / W, v = (j + 0.5 - j0) / H
 //    over the texture's extent [i0, i0 + W) x [j0, j0 + H) in cells. A build without GDAL writes the
 //    mesh untextured and says so in the report.
 // Memory: the DSM heights of the stored tiles' bounding box (4 bytes a cell: 178 MB for 1 km^2 at
