@@ -6,7 +6,7 @@
 //    format, bounds, center, minzoom, maxzoom and type=overlay.
 // The base (deepest) zoom is the first whose ground pixel at the map's latitude is no larger than
 // the map's cell (at most 23); each pixel centre there goes lon/lat -> map frame (LocalCartesian, onto
-// the DSM; exact at the tile's corners and interpolated within 0.1 mm in between) and the orthophoto
+// the DSM; exact at nodes at most 25.6 m apart and interpolated within 0.1 mm between) and the orthophoto
 // is sampled bilinearly. PNGs are compressed at zlib level 4. Lower zooms are built from their four children
 // (each pixel the average of the observed child pixels, alpha the share observed), never resampled
 // from the map again. Tiles with no observed pixel are not written.
