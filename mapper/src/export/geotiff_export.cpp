@@ -5,14 +5,17 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
 
+#include <cpl_conv.h>
 #include <cpl_string.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include "block_verticals.hpp"
 #include "gdal_support.hpp"
 #include "map_projection.hpp"
 #include "map_sampler.hpp"
@@ -56,16 +59,16 @@ int CPL_STDCALL relay_progress(double complete, const char*, void* data) {
 class BlockSampler {
  public:
   BlockSampler(const MapProjection& projection, MapSampler& sampler, const UtmRaster& raster)
-      : projection_(projection), sampler_(sampler), raster_(raster) {}
+      : projection_(projection), sampler_(sampler), raster_(raster), node_step_px_(exporting::BlockVerticals::node_step_px(raster.pixel_m, kBlockPx)) {}
 
   std::size_t dsm(int col0, int row0, int w, int h, std::vector<float>& out) {
+    const exporting::BlockVerticals verticals = block_verticals(col0, row0);
     std::size_t valid = 0;
     for (int r = 0; r < h; ++r) {
+      verticals.row(r, std::span(row_verticals_).first(static_cast<std::size_t>(w)));
       double guess = projection_.georeference().anchor.height_m;
       for (int c = 0; c < w; ++c) {
-        double lat = 0.0, lon = 0.0;
-        projection_.geodetic_from_utm(raster_.easting_m(col0 + c), raster_.northing_m(row0 + r), lat, lon);
-        const exporting::SurfacePoint p = exporting::surface_point(projection_, sampler_, lat, lon, guess);
+        const exporting::SurfacePoint p = exporting::surface_point(row_verticals_[static_cast<std::size_t>(c)], sampler_, guess);
         float& v = out[static_cast<std::size_t>(r * w + c)];
         v = std::numeric_limits<float>::quiet_NaN();
         if (std::isnan(p.z_m)) continue;
@@ -78,13 +81,13 @@ class BlockSampler {
   }
 
   std::size_t rgba(int col0, int row0, int w, int h, std::vector<std::uint8_t>& out) {
+    const exporting::BlockVerticals verticals = block_verticals(col0, row0);
     std::size_t valid = 0;
     for (int r = 0; r < h; ++r) {
+      verticals.row(r, std::span(row_verticals_).first(static_cast<std::size_t>(w)));
       double guess = projection_.georeference().anchor.height_m;
       for (int c = 0; c < w; ++c) {
-        double lat = 0.0, lon = 0.0;
-        projection_.geodetic_from_utm(raster_.easting_m(col0 + c), raster_.northing_m(row0 + r), lat, lon);
-        const exporting::SurfacePoint p = exporting::surface_point(projection_, sampler_, lat, lon, guess);
+        const exporting::SurfacePoint p = exporting::surface_point(row_verticals_[static_cast<std::size_t>(c)], sampler_, guess);
         if (!std::isnan(p.z_m)) guess = p.height_m;
         std::uint8_t* px = &out[4 * static_cast<std::size_t>(r * w + c)];
         std::array<std::uint8_t, 3> rgb{};
@@ -100,9 +103,19 @@ class BlockSampler {
   }
 
  private:
+  // Exact every node_step_px_ pixels from the block's first pixel centre to kBlockPx further right and
+  // down (past the raster's edge for its last blocks), interpolated in between.
+  exporting::BlockVerticals block_verticals(int col0, int row0) const {
+    return exporting::BlockVerticals(projection_, kBlockPx, node_step_px_, [&](int c, int r, double& lat, double& lon) {
+      projection_.geodetic_from_utm(raster_.easting_m(col0 + c), raster_.northing_m(row0 + r), lat, lon);
+    });
+  }
+
   const MapProjection& projection_;
   MapSampler& sampler_;
   const UtmRaster& raster_;
+  int node_step_px_;
+  std::vector<exporting::Vertical> row_verticals_ = std::vector<exporting::Vertical>(kBlockPx);
 };
 
 core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::filesystem::path& path, Layer layer,
@@ -135,8 +148,10 @@ core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::file
   scratch_options.SetNameValue("TILED", "YES");
   scratch_options.SetNameValue("BLOCKXSIZE", "256");
   scratch_options.SetNameValue("BLOCKYSIZE", "256");
-  scratch_options.SetNameValue("COMPRESS", "DEFLATE");
-  scratch_options.SetNameValue("ZLEVEL", "1");
+  // ZSTD level 1: on a 5 000 px orthophoto half the time of DEFLATE level 1 to write, less to read back,
+  // for a file 9 % larger (still a quarter of the raw raster).
+  scratch_options.SetNameValue("COMPRESS", "ZSTD");
+  scratch_options.SetNameValue("ZSTD_LEVEL", "1");
   scratch_options.SetNameValue("BIGTIFF", "IF_SAFER");
   if (!dsm) {
     scratch_options.SetNameValue("PHOTOMETRIC", "RGB");
@@ -204,13 +219,22 @@ core::InitResult<GeoTiffReport> export_geotiff(TileStore& store, const std::file
   CPLStringList options;
   options.SetNameValue("BLOCKSIZE", "256");
   options.SetNameValue("COMPRESS", "DEFLATE");
+  // Level 4, not GDAL's 6: on a 5 000 px survey orthophoto the COG copy takes 1.9 s instead of 3.2 s
+  // (DEFLATE was 37 % of the export) for a file 3 % larger; on its DSM, under 2 % larger.
+  options.SetNameValue("LEVEL", "4");
   options.SetNameValue("PREDICTOR", dsm ? "FLOATING_POINT" : "STANDARD");
   options.SetNameValue("BIGTIFF", "IF_SAFER");
   options.SetNameValue("OVERVIEWS", "AUTO");
   // Averages skip nodata (DSM) and weigh by alpha (orthophoto); cubic would smear NaN and edges.
   options.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
   ProgressRelay relay{&progress, blocks, cog_span, total};
+  // The driver's temporary overview file uncompressed (GDAL's default is ZSTD): 0.4 s less on a 5 000 px
+  // orthophoto for a short-lived file of a third of the raster's raw size. Thread-local, and only
+  // for this copy.
+  const std::string previous_tmp = CPLGetThreadLocalConfigOption("COG_TMP_COMPRESSION", "");
+  CPLSetThreadLocalConfigOption("COG_TMP_COMPRESSION", "NONE");
   Dataset out(cog->CreateCopy(partial.c_str(), ds.get(), FALSE, options.List(), relay_progress, &relay));
+  CPLSetThreadLocalConfigOption("COG_TMP_COMPRESSION", previous_tmp.empty() ? nullptr : previous_tmp.c_str());
   if (!out) return discard("COG driver: " + errors.last_error());
   out.reset();
   ds.reset();
