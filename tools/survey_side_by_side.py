@@ -27,7 +27,7 @@ def read_rgb(path, height):
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
-    height = 700
+    height = 450
     left, right = read_rgb(sys.argv[1], height), read_rgb(sys.argv[2], height)
     gap = np.full((height, 20, 3), 255, np.uint8)
     image = np.concatenate([left, gap, right], axis=1)

@@ -168,13 +168,19 @@ TEST(SurveyReconstruction, RefusesAnImageOfAnotherSizeAndABadConfig) {
   bad.min_inliers = 3;
   EXPECT_FALSE(create_reconstruction(bad).ok());
 
-  const Flight f = fly(1.0, 3);
+  SurveyCamera camera;
+  camera.width_px = 640;
+  camera.height_px = 480;
+  camera.f_px = 500.0;
+  camera.cx_px = 319.5;
+  camera.cy_px = 239.5;
+  const Image8 image = render(camera, nadir_pose(Eigen::Vector3d(0.0, 0.0, 50.0), 0.0), rolling_ground());
   auto rec = std::move(create_reconstruction(ReconstructionConfig{}).value());
   SurveyFrame frame;
   FrameInput input;
   input.frame = &frame;
-  input.grey = &f.images[0];
-  input.camera = nominal(f.true_camera);
+  input.grey = &image;
+  input.camera = camera;
   EXPECT_EQ(rec->add_frame(input).placement, FramePlacement::first_frame);
   Image8 small;
   small.width = 320;
