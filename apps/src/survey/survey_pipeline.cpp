@@ -171,7 +171,6 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
     ++report.frames_read;
     auto gnss = enu.wgs84_to_enu({frames[i].gps.latitude_deg, frames[i].gps.longitude_deg, frames[i].gps.altitude_m});
     sv::FrameInput input;
-    input.frame = &frames[i];
     input.grey = &image->grey;
     input.camera = nominal_camera(*image);
     input.has_gnss = gnss.ok();

@@ -8,13 +8,6 @@
 
 namespace strata::estimator::survey {
 
-Eigen::Isometry3d Similarity3::apply(const Eigen::Isometry3d& T_world_camera) const {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = rotation * T_world_camera.linear();
-  out.translation() = apply(Eigen::Vector3d(T_world_camera.translation()));
-  return out;
-}
-
 GeoreferenceFit fit_georeference(std::span<const Eigen::Vector3d> centres_m, std::span<const Eigen::Vector3d> gnss_enu_m,
                                  double min_spread_m) {
   GeoreferenceFit fit;
@@ -34,11 +27,9 @@ GeoreferenceFit fit_georeference(std::span<const Eigen::Vector3d> centres_m, std
   const Eigen::Matrix3Xd src_centred = src.colwise() - src.rowwise().mean();
   if (second_extent_m < min_spread_m || src_centred.norm() < 1e-9) return fit;
 
-  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
-  const double scale = T.block<3, 1>(0, 0).norm();
-  fit.similarity.scale = scale;
-  fit.similarity.rotation = T.block<3, 3>(0, 0) / scale;
-  fit.similarity.translation = T.block<3, 1>(0, 3);
+  const auto aligned = eval::umeyama_alignment(src, dst, true);
+  if (!aligned.ok()) return fit;  // degenerate after all
+  fit.similarity = aligned.value();
   fit.degenerate = false;
   double sum_h2 = 0.0, sum_v2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -658,8 +658,8 @@ class Reconstruction final : public IncrementalReconstruction {
     if (fit.degenerate) return false;
     georeference_fixed_ = true;
     georeference_ = fit;
-    const Similarity3& s = fit.similarity;
-    for (std::size_t f = 0; f < frames_.size(); ++f) set_pose(f, R_camera_world(f) * s.rotation.transpose(), s.apply(centre(f)));
+    const eval::SimilarityTransform& s = fit.similarity;
+    for (std::size_t f = 0; f < frames_.size(); ++f) set_pose(f, R_camera_world(f) * s.R_dst_src.transpose(), s.apply(centre(f)));
     for (auto& p : points_) {
       const Eigen::Vector3d q = s.apply(Eigen::Vector3d(p[0], p[1], p[2]));
       p = {q.x(), q.y(), q.z()};

@@ -52,7 +52,6 @@ void BM_PoseStage(benchmark::State& state, strata::estimator::stereo::FeatureKin
     auto rec = std::move(sv::create_reconstruction(config).value());
     for (std::size_t i = 0; i < l.images.size(); ++i) {
       sv::FrameInput input;
-      input.frame = &l.frames[i];
       input.grey = &l.images[i].grey;
       input.camera.width_px = l.images[i].grey.width;
       input.camera.height_px = l.images[i].grey.height;

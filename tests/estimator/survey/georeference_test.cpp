@@ -19,7 +19,7 @@ TEST(SurveyGeoreference, RecoversASimilarityAndRefusesALine) {
   const GeoreferenceFit fit = fit_georeference(src, dst, 1.0);
   ASSERT_FALSE(fit.degenerate);
   EXPECT_NEAR(fit.similarity.scale, 2.5, 1e-9);
-  EXPECT_LT((fit.similarity.rotation - R).norm(), 1e-9);
+  EXPECT_LT((fit.similarity.R_dst_src - R).norm(), 1e-9);
   EXPECT_LT(fit.rms_horizontal_m, 1e-9);
 
   // An outlier among them: the robust fit leaves it out.

@@ -76,10 +76,8 @@ Outcome reconstruct(const Flight& f, const ReconstructionConfig& config, const s
   EXPECT_TRUE(created.ok());
   auto& rec = created.value();
   Outcome out;
-  SurveyFrame frame;
   for (std::size_t i = 0; i < images.size(); ++i) {
     FrameInput input;
-    input.frame = &frame;
     input.grey = images[i];
     input.camera = nominal(f.true_camera);
     input.has_gnss = true;
@@ -176,9 +174,7 @@ TEST(SurveyReconstruction, RefusesAnImageOfAnotherSizeAndABadConfig) {
   camera.cy_px = 239.5;
   const Image8 image = render(camera, nadir_pose(Eigen::Vector3d(0.0, 0.0, 50.0), 0.0), rolling_ground());
   auto rec = std::move(create_reconstruction(ReconstructionConfig{}).value());
-  SurveyFrame frame;
   FrameInput input;
-  input.frame = &frame;
   input.grey = &image;
   input.camera = camera;
   EXPECT_EQ(rec->add_frame(input).placement, FramePlacement::first_frame);

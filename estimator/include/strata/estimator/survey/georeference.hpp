@@ -1,28 +1,22 @@
 #pragma once
 // The georeference of a reconstruction: the similarity (scale, rotation, translation) that carries
 // its camera centres onto their GNSS positions in the survey's ENU frame, by Umeyama's closed form
-// (least squares, as OpenREALM §3.2). GNSS positions along one straight line leave the rotation about
-// that line free: such a set is refused rather than given an arbitrary roll (`degenerate`).
+// (eval::umeyama_alignment; least squares, as OpenREALM §3.2). GNSS positions along one straight line
+// leave the rotation about that line free: such a set is refused rather than given an arbitrary roll
+// (`degenerate`). Unlike geo::Georeference, which keeps the pairs of a streaming vision estimate, this
+// fits the block's current centres: every bundle adjustment moves them.
 #include <cstddef>
 #include <span>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "strata/estimator/eval/umeyama.hpp"
+
 namespace strata::estimator::survey {
 
-struct Similarity3 {
-  double scale = 1.0;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-
-  Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return scale * (rotation * p) + translation; }
-  // The pose of a camera (T_world_camera) after the world has been carried by this similarity.
-  Eigen::Isometry3d apply(const Eigen::Isometry3d& T_world_camera) const;
-};
-
 struct GeoreferenceFit {
-  Similarity3 similarity;
+  eval::SimilarityTransform similarity;  // world (ENU) from the reconstruction's frame
   bool degenerate = true;          // fewer than 3 positions, or the GNSS positions span no plane
   std::size_t points = 0;
   double rms_horizontal_m = 0.0;   // residuals of the aligned centres against GNSS

@@ -32,7 +32,6 @@
 #include "strata/estimator/stereo/stereo_frontend.hpp"
 #include "strata/estimator/survey/georeference.hpp"
 #include "strata/estimator/survey/posed_view.hpp"
-#include "strata/estimator/survey/survey_frame.hpp"
 
 namespace strata::estimator::survey {
 
@@ -68,7 +67,6 @@ struct ReconstructionConfig {
 };
 
 struct FrameInput {
-  const SurveyFrame* frame = nullptr;
   const Image8* grey = nullptr;
   SurveyCamera camera;               // nominal, for this image's size
   Eigen::Vector3d gnss_enu_m = Eigen::Vector3d::Zero();
