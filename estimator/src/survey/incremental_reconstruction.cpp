@@ -100,7 +100,7 @@ class Reconstruction final : public IncrementalReconstruction {
 
     std::vector<PairLink> links = verified_links(frame, result);
     if (frames_.empty() || points_.empty()) {
-      if (!frames_.empty() && !links.empty() && bootstrap(std::move(frame), links.front(), result)) return result;
+      if (!frames_.empty() && !links.empty() && bootstrap(frame, links.front(), result)) return result;
       // Nothing to place against yet (or the first frame matched nothing): this one starts the map,
       // and the previous first frame waits with the other unplaced ones.
       const bool restarted = !frames_.empty();
@@ -315,7 +315,8 @@ class Reconstruction final : public IncrementalReconstruction {
     last_baseline_m_ = scale_m;
   }
 
-  bool bootstrap(Frame frame, const PairLink& link, PlacementResult& result) {
+  // On failure `frame` is handed back unchanged, to start the map itself.
+  bool bootstrap(Frame& frame, const PairLink& link, PlacementResult& result) {
     const Frame& first = frames_[0];
     // Motion of the new camera in the first camera's coordinates: x_first = R x_new + t, so the new
     // centre sits at t there.
@@ -330,6 +331,8 @@ class Reconstruction final : public IncrementalReconstruction {
     associate(1, {link});
     result.new_points = triangulate_new(1);
     if (result.new_points < config_.min_pnp_points) {
+      frame = std::move(frames_.back());
+      frame.track_of.assign(frame.track_of.size(), -1);
       frames_.pop_back();
       poses_.pop_back();
       tracks_.clear();
