@@ -428,12 +428,18 @@ class Reconstruction final : public IncrementalReconstruction {
   // The camera is self-calibrated in flight too, over the whole block once it holds enough frames
   // (twice, as it grows), so that what is mapped in flight uses the calibrated focal length: 2 % of f
   // is 1.4 m of height at 70 m.
+  // Every global_adjustment_every frames after that, the whole block is adjusted again (camera held),
+  // so that the frames about to be mapped sit where the final adjustment will leave them, not where a
+  // window held by older frames put them.
   void calibrate_early() {
-    if (!config_.self_calibrate) return;
-    if (frames_.size() != config_.early_calibration_frames && frames_.size() != 3 * config_.early_calibration_frames) return;
-    std::vector<bool> variable(frames_.size(), true);
+    const std::size_t n = frames_.size();
+    const bool calibrate = config_.self_calibrate && (n == config_.early_calibration_frames || n == 3 * config_.early_calibration_frames);
+    const bool periodic = config_.global_adjustment_every > 0 && n > 3 * config_.early_calibration_frames &&
+                          n % config_.global_adjustment_every == 0;
+    if (!calibrate && !periodic) return;
+    std::vector<bool> variable(n, true);
     if (!gnss_priors_active()) variable[0] = false;
-    run_bundle(variable, true, 30);
+    run_bundle(variable, calibrate, calibrate ? 30 : 15);
     remove_outliers(variable);
   }
 

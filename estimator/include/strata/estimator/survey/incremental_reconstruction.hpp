@@ -62,6 +62,7 @@ struct ReconstructionConfig {
   bool self_calibrate = true;            // f, k1, k2 in the final adjustment
   std::size_t early_calibration_frames = 12;  // and over the whole block at this many frames and 3x it
   double focal_prior_sigma = 0.03;       // relative: the EXIF focal length holds f where geometry cannot
+  std::size_t global_adjustment_every = 24;  // frames between whole-block adjustments in flight (0: none)
   std::size_t max_frames = 5000;
   std::size_t max_pending = 8;           // unplaced frames kept to retry against later ones
 };
