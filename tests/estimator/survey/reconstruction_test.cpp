@@ -26,15 +26,22 @@ struct Flight {
   std::vector<Eigen::Vector3d> gnss_enu_m;
 };
 
+// 640 x 480 with f = 500 px: 12.8 cm a pixel at 50 m.
+SurveyCamera vga_camera() {
+  SurveyCamera c;
+  c.width_px = 640;
+  c.height_px = 480;
+  c.f_px = 500.0;
+  c.cx_px = 319.5;
+  c.cy_px = 239.5;
+  return c;
+}
+
 // Two strips along x, 50 m up: 16 m between frames (75 % forward overlap of the 64 m footprint), 26 m
 // between strips; the return strip flies west, camera turned 180 degrees; small seeded tilts.
 Flight fly(double gnss_sigma_m, std::uint32_t seed) {
   Flight f;
-  f.true_camera.width_px = 640;
-  f.true_camera.height_px = 480;
-  f.true_camera.f_px = 500.0;
-  f.true_camera.cx_px = 319.5;
-  f.true_camera.cy_px = 239.5;
+  f.true_camera = vga_camera();
   f.true_camera.k1 = -0.04;
   std::mt19937 rng(seed);
   std::normal_distribution<double> tilt_deg(0.0, 2.0), gnss(0.0, gnss_sigma_m);
@@ -166,12 +173,7 @@ TEST(SurveyReconstruction, RefusesAnImageOfAnotherSizeAndABadConfig) {
   bad.min_inliers = 3;
   EXPECT_FALSE(create_reconstruction(bad).ok());
 
-  SurveyCamera camera;
-  camera.width_px = 640;
-  camera.height_px = 480;
-  camera.f_px = 500.0;
-  camera.cx_px = 319.5;
-  camera.cy_px = 239.5;
+  const SurveyCamera camera = vga_camera();
   const Image8 image = render(camera, nadir_pose(Eigen::Vector3d(0.0, 0.0, 50.0), 0.0), rolling_ground());
   auto rec = std::move(create_reconstruction(ReconstructionConfig{}).value());
   FrameInput input;
