@@ -31,8 +31,9 @@ std::optional<std::int64_t> days_since_epoch(int year, int month, int day) {
   using namespace std::chrono;
   const year_month_day ymd{std::chrono::year{year}, std::chrono::month{static_cast<unsigned>(month)},
                            std::chrono::day{static_cast<unsigned>(day)}};
-  // Year 0 is what cameras without a set clock write ("0000:00:00 00:00:00").
-  if (year < 1900 || !ymd.ok()) return std::nullopt;
+  // Year 0 is what cameras without a set clock write ("0000:00:00 00:00:00"); beyond 2200 the time in
+  // nanoseconds would overflow int64 (its end is in 2262), and no camera means it.
+  if (year < 1900 || year > 2200 || !ymd.ok()) return std::nullopt;
   return sys_days{ymd}.time_since_epoch().count();
 }
 

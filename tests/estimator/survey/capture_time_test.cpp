@@ -27,6 +27,9 @@ TEST(CaptureTime, ExifDateTimeRejectsWhatCamerasWriteWithoutAClock) {
   EXPECT_FALSE(parse_exif_datetime("").has_value());
   EXPECT_FALSE(parse_exif_datetime("2013:02:30 10:00:00").has_value());
   EXPECT_FALSE(parse_exif_datetime("1899:12:31 10:00:00").has_value());  // a clock never set
+  // Beyond int64 nanoseconds (found by fuzz_survey_metadata): refused, not overflowed.
+  EXPECT_FALSE(parse_exif_datetime("9999:12:31 23:59:59").has_value());
+  EXPECT_TRUE(parse_exif_datetime("2200:12:31 23:59:59").has_value());
   EXPECT_FALSE(parse_exif_datetime("2013:06:04 24:00:00").has_value());
   EXPECT_FALSE(parse_exif_datetime("2013-06-04 13:37:29").has_value());
   EXPECT_FALSE(parse_exif_datetime("2013:06:04 13:37:29x").has_value());
