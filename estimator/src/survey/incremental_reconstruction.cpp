@@ -280,10 +280,11 @@ class Reconstruction final : public IncrementalReconstruction {
       if (da >= 0.0 && db >= 0.0) return da < db;
       return a > b;
     });
+    const double reach_m = max_pair_distance_m();  // a median over the frames: once per new frame
     std::vector<PairLink> links;
     for (const int j : candidates) {
       if (result.pairs_tried >= config_.max_pairs) break;
-      if (distance_m(j) > max_pair_distance_m()) continue;
+      if (distance_m(j) > reach_m) continue;
       ++result.pairs_tried;
       const Frame& other = frames_[static_cast<std::size_t>(j)];
       const std::vector<FeatureMatch> putative = match_features(frame.features, other.features, config_.ratio);
@@ -666,7 +667,6 @@ class Reconstruction final : public IncrementalReconstruction {
     const GeoreferenceFit fit = fit_georeference_robust(centres, gnss, config_.georeference_min_spread_m);
     if (fit.degenerate) return false;
     georeference_fixed_ = true;
-    georeference_ = fit;
     const eval::SimilarityTransform& s = fit.similarity;
     for (std::size_t f = 0; f < frames_.size(); ++f) set_pose(f, R_camera_world(f) * s.R_dst_src.transpose(), s.apply(centre(f)));
     for (auto& p : points_) {
@@ -692,7 +692,6 @@ class Reconstruction final : public IncrementalReconstruction {
   bool georeference_fixed_ = false;
   bool ground_known_ = false;
   double ground_z_m_ = 0.0;
-  GeoreferenceFit georeference_;
 };
 
 }  // namespace

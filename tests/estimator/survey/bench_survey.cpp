@@ -5,10 +5,12 @@
 // off items_per_second. Run: build/lead/tests/estimator/bench_survey (needs ../shared/data/seneca).
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "strata/estimator/geo/local_geodetic_frame.hpp"
 #include "strata/estimator/survey/image_folder.hpp"
 #include "strata/estimator/survey/incremental_reconstruction.hpp"
 
@@ -21,6 +23,7 @@ constexpr std::size_t kFrames = 12;
 struct Loaded {
   std::vector<sv::SurveyFrame> frames;
   std::vector<sv::SurveyImage> images;
+  std::optional<strata::estimator::geo::LocalGeodeticFrame> enu;  // at the first frame's fix, as strata survey
 };
 
 const Loaded& frames_at(int width_px) {
@@ -36,12 +39,17 @@ const Loaded& frames_at(int width_px) {
     l.frames.push_back(folder.value().frames[i]);
     l.images.push_back(std::move(image.value()));
   }
+  if (!l.frames.empty()) {
+    const auto& gps = l.frames.front().gps;
+    auto enu = strata::estimator::geo::LocalGeodeticFrame::create({gps.latitude_deg, gps.longitude_deg, gps.altitude_m});
+    if (enu.ok()) l.enu.emplace(std::move(enu.value()));
+  }
   return l;
 }
 
 void BM_PoseStage(benchmark::State& state, strata::estimator::stereo::FeatureKind kind, int width_px) {
   const Loaded& l = frames_at(width_px);
-  if (l.images.size() < kFrames) {
+  if (l.images.size() < kFrames || !l.enu) {
     state.SkipWithError("the Seneca frames are not readable here");
     return;
   }
@@ -58,12 +66,10 @@ void BM_PoseStage(benchmark::State& state, strata::estimator::stereo::FeatureKin
       input.camera.f_px = l.images[i].camera.focal_px;
       input.camera.cx_px = (input.camera.width_px - 1) / 2.0;
       input.camera.cy_px = (input.camera.height_px - 1) / 2.0;
-      // GNSS in a local frame: 111 km a degree is plenty for pair selection and priors here.
-      const double lat0 = l.frames[0].gps.latitude_deg, lon0 = l.frames[0].gps.longitude_deg;
-      input.gnss_enu_m = Eigen::Vector3d((l.frames[i].gps.longitude_deg - lon0) * 111320.0 * 0.7544,
-                                         (l.frames[i].gps.latitude_deg - lat0) * 110950.0,
-                                         l.frames[i].gps.altitude_m - l.frames[0].gps.altitude_m);
-      input.has_gnss = true;
+      const auto& gps = l.frames[i].gps;
+      const auto enu = l.enu->wgs84_to_enu({gps.latitude_deg, gps.longitude_deg, gps.altitude_m});
+      input.has_gnss = enu.ok();
+      if (enu.ok()) input.gnss_enu_m = enu.value();
       rec->add_frame(input);
     }
     placed = rec->placed_frames().size();
