@@ -53,6 +53,7 @@ strata_add_module(apps
     src/survey/survey_map_builder.cpp
     src/survey/survey_pipeline.cpp
     src/survey/survey_report.cpp
+    src/survey/survey_view_texturer.cpp
   DEPS strata::rtos_sim strata::mapper strata::sim strata::estimator strata::drivers strata::hal strata::core yaml-cpp)
 target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 # Simulated survey image folders are encoded with OpenCV and tagged with exiv2, where the estimator's
@@ -60,10 +61,10 @@ target_include_directories(strata_apps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 get_property(apps_has_survey_input GLOBAL PROPERTY STRATA_ESTIMATOR_HAS_SURVEY)
 if(apps_has_survey_input)
   find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs)
-  target_sources(strata_apps PRIVATE src/sim/survey_image_writer.cpp)
+  target_sources(strata_apps PRIVATE src/sim/survey_image_writer.cpp src/survey/survey_jpeg.cpp)
   target_link_libraries(strata_apps PRIVATE PkgConfig::EXIV2 opencv_core opencv_imgproc opencv_imgcodecs)
 else()
-  target_sources(strata_apps PRIVATE src/sim/survey_images_unavailable.cpp)
+  target_sources(strata_apps PRIVATE src/sim/survey_images_unavailable.cpp src/survey/survey_jpeg_unavailable.cpp)
 endif()
 
 add_executable(stratad stratad/main.cpp)

@@ -132,6 +132,8 @@ std::vector<std::string> export_map_layers(mapper::TileStore& map, const std::fi
                [&](const mapper::MeshReport& r) {
                  sum.mesh_vertices = r.vertices;
                  sum.mesh_triangles = r.triangles;
+                 sum.mesh_view_textured = r.view_textured_triangles;
+                 sum.mesh_views = r.views_used;
                  mesh_print("mesh")(r);
                });
   });

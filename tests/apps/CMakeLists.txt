@@ -53,3 +53,5 @@ if(NOT STRATA_TEST_ONLY_LABELS AND estimator_has_survey AND estimator_has_recons
                    -DDATA=${seneca} -DGDAL_TRANSLATE=${STRATA_GDAL_TRANSLATE}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/survey/strata_survey_seneca.cmake)
 endif()
+# The survey mesh textured per face from the source frames (portable: no image is encoded).
+strata_add_test(apps_survey_view_texturer_test SOURCES survey_view_texturer_test.cpp DEPS strata::apps PORTABLE)

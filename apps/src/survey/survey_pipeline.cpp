@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "strata/apps/map_exports.hpp"
+#include "strata/apps/survey_view_texturer.hpp"
 #include "strata/estimator/eval/tum_trajectory.hpp"
 #include "strata/estimator/geo/local_geodetic_frame.hpp"
 #include "strata/estimator/survey/image_folder.hpp"
@@ -16,6 +17,7 @@
 #include "strata/mapper/tile_store.hpp"
 #include "stage_clock.hpp"
 #include "survey_image_cache.hpp"
+#include "survey_jpeg.hpp"
 #include "survey_map_builder.hpp"
 
 namespace strata::apps {
@@ -97,6 +99,60 @@ core::InitStatus write_trajectory(const std::filesystem::path& path, const std::
   return estimator::eval::write_tum(path.string(), trajectory);
 }
 
+// The mesh's texture images: each frame at the work width, written as it is mapped (it is decoded then
+// anyway), the rest at the export.
+class MeshViewImages {
+ public:
+  MeshViewImages(const std::vector<sv::SurveyFrame>& frames, const std::filesystem::path& dir, SurveyImageCache& cache)
+      : dir_(dir), cache_(cache), written_(frames.size(), false) {
+    std::vector<std::string> frame_names;
+    for (const sv::SurveyFrame& f : frames) frame_names.push_back(f.name);
+    names_ = survey_view_image_names(frame_names);
+  }
+  const std::vector<std::string>& names() const { return names_; }
+
+  core::InitStatus write(std::size_t input_index, const std::filesystem::path& path) {
+    if (written_[input_index] && path == dir_ / names_[input_index]) return core::Ok{};
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (ec) return core::InitError{core::ErrorCode::io_error, path.parent_path().string() + ": cannot create: " + ec.message()};
+    std::string error;
+    const sv::SurveyImage* image = cache_.get(input_index, error);
+    if (image == nullptr) return core::InitError{core::ErrorCode::io_error, error};
+    STRATA_CHECK(write_jpeg(image->rgb.empty() ? image->grey : image->rgb, path));
+    written_[input_index] = path == dir_ / names_[input_index];
+    return core::Ok{};
+  }
+  // In flight: a failure is logged and left for the export to retry (and report).
+  void write_in_flight(std::size_t input_index, std::FILE* log) {
+    const core::InitStatus s = write(input_index, dir_ / names_[input_index]);
+    if (!s.ok()) std::fprintf(log, "survey: mesh texture: %s (retried at the export)\n", s.error().message.c_str());
+  }
+
+ private:
+  std::filesystem::path dir_;
+  SurveyImageCache& cache_;
+  std::vector<std::string> names_;
+  std::vector<bool> written_;
+};
+
+// The mesh's faces textured from the frames (at the work width, as placed): the footprints are found
+// at the dense cloud's median height, widened by the cloud's height range (1st to 99th percentile).
+SurveyViewTexturer view_texturer(const std::vector<sv::PlacedFrame>& placed, const sv::SurveyCamera& camera,
+                                 const std::vector<sv::DensePoint>& cloud, MeshViewImages& images) {
+  std::vector<double> z_m;
+  z_m.reserve(cloud.size());
+  for (const sv::DensePoint& p : cloud) z_m.push_back(p.p_world.z());
+  double ground_m = 0.0, relief_m = 10.0;
+  if (!z_m.empty()) {
+    std::sort(z_m.begin(), z_m.end());
+    ground_m = z_m[z_m.size() / 2];
+    relief_m = std::max(relief_m, z_m[z_m.size() * 99 / 100] - z_m[z_m.size() / 100]);
+  }
+  return SurveyViewTexturer(placed, camera, images.names(), ground_m, relief_m,
+                            [&images](std::size_t input_index, const std::filesystem::path& path) { return images.write(input_index, path); });
+}
+
 }  // namespace
 
 core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FILE* log) {
@@ -123,6 +179,7 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   // --- pose stage: frames one at a time, paced when asked; frames mapped as the window leaves them -
   STRATA_TRY(reconstruction, sv::create_reconstruction(options.reconstruction));
   SurveyImageCache cache(frames, options.work_width_px, 16);
+  MeshViewImages view_images(frames, options.out_dir / "mesh_views", cache);  // the folder mesh.obj's export uses
   const mapper::GeodeticAnchor anchor{origin_tag.latitude_deg, origin_tag.longitude_deg, origin_tag.altitude_m};
   const std::filesystem::path map_dir = options.out_dir / "map";
   std::unique_ptr<SurveyMapBuilder> builder;
@@ -145,6 +202,7 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
       const std::size_t i = placed[k].input_index;
       if (mapped[i] || (!all && k + settle_frames >= placed.size())) continue;
       builder->map_frame(placed[k], placed, *reconstruction, cache, frames[i].capture_time);
+      view_images.write_in_flight(i, log);
       mapped[i] = true;
       mapped_centre[i] = placed[k].T_world_camera.translation();
     }
@@ -235,10 +293,14 @@ core::InitResult<SurveyReport> run_survey(const SurveyOptions& options, std::FIL
   MapLayers layers;
   layers.dsm_tif = layers.ortho_tif = layers.xyz = layers.mesh = true;
   MapExportOptions export_options;
+  const SurveyViewTexturer texturer = view_texturer(placed, reconstruction->camera(), cloud, view_images);
+  export_options.mesh.view_texturer = &texturer;
   MapExportSummary summary;
   report.export_failures = export_map_layers(store, options.out_dir, layers, export_options, log, &summary);
   report.mesh_vertices = summary.mesh_vertices;
   report.mesh_triangles = summary.mesh_triangles;
+  report.mesh_view_textured = summary.mesh_view_textured;
+  report.mesh_views = summary.mesh_views;
   report.dsm_area_m2 = static_cast<double>(summary.dsm_valid_px) * summary.pixel_area_m2;
   report.ortho_area_m2 = static_cast<double>(summary.ortho_valid_px) * summary.pixel_area_m2;
   if (const core::InitStatus s = write_cloud_ply(options.out_dir / "cloud.ply", cloud); !s.ok()) report.export_failures.push_back(s.error().message);

@@ -48,7 +48,8 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
     j << "  \"dense_points\": " << r.dense_points << ",\n  \"dense_grid_points\": " << r.dense_grid_points
       << ",\n  \"dense_tie_points\": " << r.dense_tie_points << ",\n  \"dense_height_outliers\": " << r.dense_height_outliers << ",\n";
     j << "  \"dsm_cells_fed\": " << r.dsm_cells << ",\n  \"ortho_cells_written\": " << r.ortho_cells << ",\n";
-    j << "  \"mesh\": {\"vertices\": " << r.mesh_vertices << ", \"faces\": " << r.mesh_triangles << "},\n";
+    j << "  \"mesh\": {\"vertices\": " << r.mesh_vertices << ", \"faces\": " << r.mesh_triangles << ", \"faces_textured_from_frames\": " << r.mesh_view_textured
+    << ", \"texture_frames\": " << r.mesh_views << "},\n";
     j << "  \"coverage_m2\": {\"dsm\": " << number(r.dsm_area_m2, 0) << ", \"ortho\": " << number(r.ortho_area_m2, 0) << "},\n";
     j << "  \"gsd_m\": " << number(r.gsd_m) << ",\n  \"epsg\": " << r.epsg << ",\n";
     j << "  \"seconds\": {\"input\": " << number(r.time.input_s) << ", \"pose\": " << number(r.time.pose_s)
@@ -83,6 +84,7 @@ core::InitStatus write_survey_report(const SurveyOptions& options, const SurveyR
   m << "| dense points (grid / tie; height outliers left out) | " << r.dense_points << " (" << r.dense_grid_points << " / "
     << r.dense_tie_points << "; " << r.dense_height_outliers << ") |\n";
   m << "| mesh (the VSLAM paper's points and faces) | " << r.mesh_vertices << " vertices, " << r.mesh_triangles << " faces |\n";
+  m << "| mesh texture | " << r.mesh_view_textured << " faces from " << r.mesh_views << " frames, the rest from the orthomosaic |\n";
   m << "| covered by the DSM / orthomosaic | " << number(r.dsm_area_m2 / 1e4, 2) << " ha / " << number(r.ortho_area_m2 / 1e4, 2) << " ha |\n";
   m << "| DSM / orthophoto cell updates | " << r.dsm_cells << " / " << r.ortho_cells << " at " << number(r.gsd_m, 2) << " m, EPSG:" << r.epsg << " |\n";
   m << "\n## Time per stage (s)\n\n| input | pose | final adjustment | dense + DSM | ortho | export | total | last frame to exports |\n"

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "map_projection.hpp"
@@ -150,6 +151,40 @@ std::string number(double v) {
   return buf;
 }
 
+// Asks the texturer for every triangle: a textured one gets its own three uv entries and the view's
+// material (materials 1.., named after the views' images, in the order first used). Returns the views
+// used, in material order.
+core::InitResult<std::vector<std::uint32_t>> texture_from_views(const MeshViewTexturer& texturer, const std::vector<Eigen::Vector3d>& p_map_m,
+                                                                 exporting::ObjMesh& obj) {
+  obj.triangle_uv = obj.triangles;  // the orthophoto's uv: one per vertex, same index
+  obj.triangle_material.assign(obj.triangles.size(), 0);
+  std::vector<std::uint32_t> views;
+  std::unordered_map<std::uint32_t, std::uint32_t> material_of_view;
+  ViewTexture t;
+  for (std::size_t n = 0; n < obj.triangles.size(); ++n) {
+    const auto& tri = obj.triangles[n];
+    if (!texturer.texture({p_map_m[static_cast<std::size_t>(tri[0])], p_map_m[static_cast<std::size_t>(tri[1])],
+                           p_map_m[static_cast<std::size_t>(tri[2])]},
+                          t)) {
+      continue;
+    }
+    auto [it, inserted] = material_of_view.try_emplace(t.view, static_cast<std::uint32_t>(obj.materials.size()));
+    if (inserted) {
+      views.push_back(t.view);
+      const std::string name = texturer.image_name(t.view);
+      obj.materials.push_back({"view_" + name.substr(0, name.rfind('.')), name});
+    }
+    obj.triangle_material[n] = it->second;
+    if (obj.uv.size() + 3 > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      return core::InitError{ErrorCode::capacity_exceeded, "export mesh: more texture coordinates than an OBJ index holds"};
+    for (std::size_t k = 0; k < 3; ++k) {
+      obj.triangle_uv[n][k] = static_cast<std::int32_t>(obj.uv.size());
+      obj.uv.push_back(t.uv[k]);
+    }
+  }
+  return views;
+}
+
 }  // namespace
 
 bool mesh_texture_available() { return exporting::texture_png_available(); }
@@ -209,6 +244,8 @@ core::InitResult<MeshReport> export_mesh(TileStore& store, const std::filesystem
   if (store.georeference()) projection.emplace(*store.georeference());
   const double res = store.geometry().resolution_m;
   exporting::ObjMesh obj;
+  std::vector<Eigen::Vector3d> p_map_m;  // the vertices in the map frame, for the view texturer
+  if (config.view_texturer != nullptr) p_map_m.reserve(mesh.vertices.size());
   obj.positions_m.reserve(mesh.vertices.size());
   obj.uv.reserve(mesh.vertices.size());
   std::array<double, 3> lowest{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
@@ -217,6 +254,7 @@ core::InitResult<MeshReport> export_mesh(TileStore& store, const std::filesystem
     const std::int64_t ci = i_lo + v.i, cj = j_lo + v.j;
     std::array<double, 3> p{(static_cast<double>(ci) + 0.5) * res, (static_cast<double>(cj) + 0.5) * res,
                             static_cast<double>(view.at(v.i, v.j))};
+    if (config.view_texturer != nullptr) p_map_m.emplace_back(p[0], p[1], p[2]);
     if (projection) {
       const exporting::Geodetic g = projection->geodetic_from_enu(p[0], p[1], p[2]);
       projection->utm_from_geodetic(g.latitude_deg, g.longitude_deg, p[0], p[1]);
@@ -240,6 +278,19 @@ core::InitResult<MeshReport> export_mesh(TileStore& store, const std::filesystem
   const std::string stem = obj_path.stem().string();
   const std::filesystem::path dir = obj_path.parent_path();
   const std::string mtl_name = stem + ".mtl", texture_name = stem + "_texture.png";
+  obj.materials.push_back({"strata_orthophoto", textured ? texture_name : std::string()});
+  std::vector<std::uint32_t> views_used;
+  if (config.view_texturer != nullptr) {
+    STRATA_TRY(used, texture_from_views(*config.view_texturer, p_map_m, obj));
+    views_used = std::move(used);
+    p_map_m = {};
+    for (std::size_t n = 1; n < obj.materials.size(); ++n) obj.materials[n].texture_file = stem + "_views/" + obj.materials[n].texture_file;
+    report.view_textured_triangles = static_cast<std::size_t>(
+        std::count_if(obj.triangle_material.begin(), obj.triangle_material.end(), [](std::uint32_t m) { return m != 0; }));
+    report.views_used = views_used.size();
+  }
+  const bool ortho_needed = report.view_textured_triangles < report.triangles;
+  if (!ortho_needed) obj.materials.front().texture_file.clear();  // no face uses it: no texture to refer to
   std::string crs;
   if (projection) {
     const MapGeoreference& geo = projection->georeference();
@@ -253,14 +304,22 @@ core::InitResult<MeshReport> export_mesh(TileStore& store, const std::filesystem
   STRATA_CHECK(exporting::write_obj(obj_path, obj, mtl_name));
   report_progress(kWritten);
   obj = {};
-  STRATA_CHECK(exporting::write_mtl(dir / mtl_name, textured ? texture_name : std::string()));
+  if (!views_used.empty()) {
+    const std::filesystem::path views_dir = dir / (stem + "_views");
+    std::error_code ec;
+    std::filesystem::create_directories(views_dir, ec);
+    if (ec) return error(ErrorCode::io_error, views_dir, "cannot create: " + ec.message());
+    for (const std::uint32_t v : views_used) {
+      STRATA_CHECK(config.view_texturer->write_image(v, views_dir / config.view_texturer->image_name(v)));
+    }
+  }
   const std::filesystem::path origin_path = dir / (stem + ".origin.txt");
   if (!write_text(origin_path, "# strata DSM mesh " + obj_path.filename().string() + ": position = origin + (x, y, z)\n" + crs + "\n" + origin + "\n"))
     return error(ErrorCode::io_error, origin_path, "cannot write");
   if (projection && !write_text(dir / (stem + ".prj"), exporting::utm_wkt(projection->georeference()) + "\n"))
     return error(ErrorCode::io_error, dir / (stem + ".prj"), "cannot write");
 
-  if (textured) {
+  if (textured && ortho_needed) {
     std::vector<std::uint8_t> rgb(static_cast<std::size_t>(texture.width_px) * static_cast<std::size_t>(texture.height_px) * 3, kNoColour);
     for (std::size_t n = 0; n < keys.size(); ++n) {
       if (store.read(keys[n], *tile) == TileLoad::loaded) paint_tile(keys[n], *tile, texture, rgb);

@@ -34,6 +34,7 @@ struct MapExportOptions {
 // What the layers made hold, for reports (zero for a layer not made).
 struct MapExportSummary {
   std::size_t mesh_vertices = 0, mesh_triangles = 0;
+  std::size_t mesh_view_textured = 0, mesh_views = 0;  // triangles textured from source views, and the views
   std::size_t dsm_valid_px = 0, ortho_valid_px = 0;  // of the GeoTIFFs
   double pixel_area_m2 = 0.0;                         // of the GeoTIFFs' pixels
 };

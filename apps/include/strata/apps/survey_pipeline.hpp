@@ -55,6 +55,7 @@ struct SurveyReport {
   std::size_t dense_height_outliers = 0;    // far off their frame's median height: left out
   std::size_t dsm_cells = 0, ortho_cells = 0;   // cell updates fed to the tile map
   std::size_t mesh_vertices = 0, mesh_triangles = 0;
+  std::size_t mesh_view_textured = 0, mesh_views = 0;  // faces textured from a source frame, and the frames
   double dsm_area_m2 = 0.0, ortho_area_m2 = 0.0;  // covered by the exported DSM and orthomosaic
   double gsd_m = 0.0;
   int epsg = 0;
