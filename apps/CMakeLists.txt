@@ -42,7 +42,11 @@ strata_add_module(apps
     src/recorder.cpp
     src/replay_session.cpp
     src/progress_bar.cpp
+    src/mine_experiment.cpp
+    src/navigation/depth_floor_height.cpp
     src/navigation/imu_combiner.cpp
+    src/navigation/level_scan.cpp
+    src/navigation/lidar_inertial_navigator.cpp
     src/navigation/navigation_task.cpp
     src/run_summary_json.cpp
     src/sim/sim_scenario.cpp
@@ -72,7 +76,7 @@ target_link_libraries(stratad PRIVATE strata::apps)
 
 add_executable(strata strata/main.cpp strata/commands.cpp strata/cmd_version.cpp strata/cmd_config.cpp
                       strata/cmd_run.cpp strata/cmd_devsim.cpp strata/cmd_probe.cpp strata/cmd_eval.cpp
-                      strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_replay.cpp strata/cmd_sim.cpp strata/cmd_tum.cpp strata/run_daemon.cpp strata/cmd_info.cpp strata/cmd_export.cpp strata/cmd_eval_map.cpp
+                      strata/cmd_fuse.cpp strata/cmd_record.cpp strata/cmd_replay.cpp strata/cmd_sim.cpp strata/cmd_tum.cpp strata/run_daemon.cpp strata/cmd_info.cpp strata/cmd_export.cpp strata/cmd_eval_map.cpp strata/cmd_experiment.cpp
                       strata/cmd_slam2d.cpp strata/cmd_survey.cpp strata/cmd_vio.cpp)
 target_link_libraries(strata PRIVATE strata::apps strata::estimator strata::mapper)
 

@@ -71,8 +71,13 @@ ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::
     ranges[i] = points[i].distance_mm > 0 ? points[i].distance_mm * 0.001f : std::numeric_limits<float>::infinity();
     intensities[i] = static_cast<float>(points[i].quality);
   }
-  m.angle_min = static_cast<float>(static_cast<double>(points[0].angle_deg) * kDegToRad);
-  m.angle_max = static_cast<float>(static_cast<double>(points[n - 1].angle_deg) * kDegToRad);
+  // A revolution starts wherever the unit's start flag fell, so its angles usually pass 360° back to
+  // 0°: angle_max runs on past 2 pi then, or angle_increment would be near zero or negative.
+  const double first_deg = static_cast<double>(points[0].angle_deg);
+  double last_deg = static_cast<double>(points[n - 1].angle_deg);
+  if (n > 1 && last_deg <= first_deg) last_deg += 360.0;
+  m.angle_min = static_cast<float>(first_deg * kDegToRad);
+  m.angle_max = static_cast<float>(last_deg * kDegToRad);
   const double span_s = (points[n - 1].time - points[0].time).to_seconds();
   if (n > 1) {
     m.angle_increment = (m.angle_max - m.angle_min) / static_cast<float>(n - 1);

@@ -9,6 +9,7 @@ const std::vector<Command>& commands() {
       {"devsim", "serve an emulated device on a pseudo-terminal (devsim rplidar|gnss --pty PATH)", cmd_devsim},
       {"probe", "talk to a real device and print what it sends (probe rplidar|gnss --port PATH)", cmd_probe},
       {"eval", "trajectory error of a TUM estimate against a reference (eval ate|rpe --est FILE --ref FILE), or a map's DSM and orthophoto error against its simulated world (eval map MAPDIR --world NAME)", cmd_eval},
+      {"experiment", "the PMC-SLAM comparison on the simulated mine roadway: lidar, lidar + IMU, lidar + IMU + depth (experiment mine)", cmd_experiment},
       {"export", "write a map directory's layers: occupancy, DSM, orthomosaic, web tiles, point cloud, mesh (export MAPDIR --to DIR)", cmd_export},
       {"fuse", "merge two saved landmark maps into the first one's frame (fuse MAP_A MAP_B --out FILE)", cmd_fuse},
       {"run", "run the daemon's job in this process with a progress bar (run CONFIG)", cmd_run},

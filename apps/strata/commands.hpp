@@ -28,6 +28,7 @@ int cmd_devsim(int argc, char** argv);
 int cmd_probe(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 int cmd_eval_map(int argc, char** argv);  // strata eval map, from cmd_eval
+int cmd_experiment(int argc, char** argv);
 int cmd_fuse(int argc, char** argv);
 int cmd_export(int argc, char** argv);
 int cmd_record(int argc, char** argv);

@@ -157,6 +157,22 @@ TEST(RecordMessages, ScanKeepsMeasurementOrderAndMarksNoReturn) {
   EXPECT_NEAR(m.time_increment, 0.0005, 1e-9);
 }
 
+TEST(RecordMessages, ScanStartingAnywhereRunsItsAnglesOnPastTwoPi) {
+  // The start flag fell at 350°: the revolution goes on through 0° to 349.5°.
+  drivers::rplidar::Revolution rev;
+  rev.count = 3;
+  rev.points[0] = {core::Timestamp{1'000'000}, 350.0f, 1000.0f, 40};
+  rev.points[1] = {core::Timestamp{1'500'000}, 170.0f, 1000.0f, 40};
+  rev.points[2] = {core::Timestamp{2'000'000}, 349.5f, 1000.0f, 40};
+  std::array<float, 8> ranges{};
+  std::array<float, 8> intensities{};
+  std::vector<std::byte> scratch(1024);
+  const auto m = decode_or_fail<ros2::LaserScan>(encode_or_fail(scan_message("lidar0", rev, ranges, intensities)), scratch);
+  EXPECT_NEAR(m.angle_min, 350.0 * std::numbers::pi / 180.0, 1e-5);
+  EXPECT_NEAR(m.angle_max, (349.5 + 360.0) * std::numbers::pi / 180.0, 1e-5);
+  EXPECT_NEAR(m.angle_increment, 179.75 * std::numbers::pi / 180.0, 1e-5);
+}
+
 // --- a simulated daemon run with every device kind ---
 
 struct Decoded {

@@ -54,6 +54,10 @@ class ShiftedTrajectory final : public sim::Trajectory {
 // On the ground before a survey's take-off: the navigation needs 3 s at rest to measure the
 // gyroscope's offset (estimator/ins/gyro_rest_calibration.hpp); ten is a pilot's pre-flight check.
 constexpr double kSurveyRest_s = 10.0;
+// Hovering still at A before the roadway flight: the lidar's first revolutions (after its 0.7 s
+// spin-up) and the filter's first seconds see the vehicle at its start, which fixes the scan map's
+// frame and shows the gyroscope's offset.
+constexpr double kRoadwayRest_s = 5.0;
 
 }  // namespace
 
@@ -90,7 +94,7 @@ core::InitResult<std::unique_ptr<SimScenario>> SimScenario::create(const Scenari
     const std::vector<Eigen::Vector3d> centreline = mine->centreline_waypoints();
     if (s->flight_name_ == "roadway") {
       STRATA_TRY(flight, sim::roadway_flight(centreline));
-      s->trajectory_ = owned(std::move(flight));
+      s->trajectory_ = std::make_unique<ShiftedTrajectory>(owned(std::move(flight)), Eigen::Vector3d::Zero(), kRoadwayRest_s);
     }
     hover.centre_world_m = centreline.front() + Eigen::Vector3d(5.0, 0.0, 2.0);  // in the straight, mid-height
     s->world_ = std::move(mine);
