@@ -191,6 +191,7 @@ core::InitResult<MineExperiment> run_mine_experiment(const std::filesystem::path
   bool have_intrinsics = false;
   while (reader.next(m)) {
     const auto it = std::find_if(topic_of.begin(), topic_of.end(), [&](const auto& p) { return p.first == m.channel->id; });
+    if (it == topic_of.end()) continue;
     scratch.reset();
     switch (it->second) {
       case Topic::imu: {

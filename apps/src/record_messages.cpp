@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <numbers>
 
@@ -67,20 +68,40 @@ ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::
   const std::size_t n = std::min({points.size(), ranges.size(), intensities.size()});
   if (n == 0) return m;
   m.header = ros2::Header{ros2::to_ros_time(points[0].time), frame_id};
-  for (std::size_t i = 0; i < n; ++i) {
-    ranges[i] = points[i].distance_mm > 0 ? points[i].distance_mm * 0.001f : std::numeric_limits<float>::infinity();
-    intensities[i] = static_cast<float>(points[i].quality);
-  }
-  // A revolution starts wherever the unit's start flag fell, so its angles usually pass 360° back to
-  // 0°: angle_max runs on past 2 pi then, or angle_increment would be near zero or negative.
+  // Bins of one uniform spacing from the first sample's angle, one per sample, each sample in the bin
+  // of its own angle (rplidar_ros's angle compensation): a sample's angle is its encoder angle less an
+  // optical offset that depends on its range (7.2° at 1.75 m, 7.9° at 12 m), so measurement order at
+  // the mean spacing would put near returns up to half a degree off their true bearing. The angles
+  // are unwrapped from sample to sample: a revolution starts wherever the start flag fell and passes
+  // 360° back to 0°, so angle_max may run on past 2 pi.
+  std::fill_n(ranges.begin(), n, std::numeric_limits<float>::infinity());
+  std::fill_n(intensities.begin(), n, 0.0f);
   const double first_deg = static_cast<double>(points[0].angle_deg);
-  double last_deg = static_cast<double>(points[n - 1].angle_deg);
-  if (n > 1 && last_deg <= first_deg) last_deg += 360.0;
+  double angle_deg = first_deg;
+  double last_deg = first_deg;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double step = std::remainder(static_cast<double>(points[i].angle_deg) - static_cast<double>(points[i - 1].angle_deg), 360.0);
+    angle_deg += step;
+    last_deg = std::max(last_deg, angle_deg);
+  }
+  const double increment_deg = n > 1 ? std::max(last_deg - first_deg, 1e-6) / static_cast<double>(n - 1) : 0.0;
+  angle_deg = first_deg;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) angle_deg += std::remainder(static_cast<double>(points[i].angle_deg) - static_cast<double>(points[i - 1].angle_deg), 360.0);
+    const float r = points[i].distance_mm > 0 ? points[i].distance_mm * 0.001f : std::numeric_limits<float>::infinity();
+    const double bin = increment_deg > 0.0 ? (angle_deg - first_deg) / increment_deg : 0.0;
+    const auto k = static_cast<std::size_t>(std::clamp(std::lround(bin), 0L, static_cast<long>(n - 1)));
+    // Two samples in one bin: the nearer return stays (a wall before what lies behind it).
+    if (r < ranges[k]) {
+      ranges[k] = r;
+      intensities[k] = static_cast<float>(points[i].quality);
+    }
+  }
   m.angle_min = static_cast<float>(first_deg * kDegToRad);
-  m.angle_max = static_cast<float>(last_deg * kDegToRad);
+  m.angle_max = static_cast<float>((first_deg + increment_deg * static_cast<double>(n - 1)) * kDegToRad);
   const double span_s = (points[n - 1].time - points[0].time).to_seconds();
   if (n > 1) {
-    m.angle_increment = (m.angle_max - m.angle_min) / static_cast<float>(n - 1);
+    m.angle_increment = static_cast<float>(increment_deg * kDegToRad);
     m.time_increment = static_cast<float>(span_s / static_cast<double>(n - 1));
   }
   m.scan_time = static_cast<float>(span_s);

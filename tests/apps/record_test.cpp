@@ -137,7 +137,7 @@ TEST(RecordMessages, FixCarriesPositionStatusAndAccuracy) {
   EXPECT_EQ(fix_message("gnss0", fix).status.status, ros2::NavSatStatus::STATUS_NO_FIX);
 }
 
-TEST(RecordMessages, ScanKeepsMeasurementOrderAndMarksNoReturn) {
+TEST(RecordMessages, ScanMarksNoReturnAndStampsItsFirstSample) {
   drivers::rplidar::Revolution rev;
   rev.count = 3;
   rev.points[0] = {core::Timestamp{1'000'000}, 0.5f, 1000.0f, 40};
@@ -158,19 +158,43 @@ TEST(RecordMessages, ScanKeepsMeasurementOrderAndMarksNoReturn) {
 }
 
 TEST(RecordMessages, ScanStartingAnywhereRunsItsAnglesOnPastTwoPi) {
-  // The start flag fell at 350°: the revolution goes on through 0° to 349.5°.
+  // The start flag fell at 350°: the revolution goes on through 0° to 305°.
   drivers::rplidar::Revolution rev;
-  rev.count = 3;
-  rev.points[0] = {core::Timestamp{1'000'000}, 350.0f, 1000.0f, 40};
-  rev.points[1] = {core::Timestamp{1'500'000}, 170.0f, 1000.0f, 40};
-  rev.points[2] = {core::Timestamp{2'000'000}, 349.5f, 1000.0f, 40};
+  rev.count = 8;
+  for (std::size_t i = 0; i < 8; ++i) {
+    rev.points[i] = {core::Timestamp{static_cast<std::int64_t>(1'000'000 + 10'000 * i)},
+                     static_cast<float>(std::fmod(350.0 + 45.0 * static_cast<double>(i), 360.0)), 1000.0f + static_cast<float>(i), 40};
+  }
   std::array<float, 8> ranges{};
   std::array<float, 8> intensities{};
   std::vector<std::byte> scratch(1024);
   const auto m = decode_or_fail<ros2::LaserScan>(encode_or_fail(scan_message("lidar0", rev, ranges, intensities)), scratch);
   EXPECT_NEAR(m.angle_min, 350.0 * std::numbers::pi / 180.0, 1e-5);
-  EXPECT_NEAR(m.angle_max, (349.5 + 360.0) * std::numbers::pi / 180.0, 1e-5);
-  EXPECT_NEAR(m.angle_increment, 179.75 * std::numbers::pi / 180.0, 1e-5);
+  EXPECT_NEAR(m.angle_max, (350.0 + 7 * 45.0) * std::numbers::pi / 180.0, 1e-5);
+  EXPECT_NEAR(m.angle_increment, 45.0 * std::numbers::pi / 180.0, 1e-5);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_FLOAT_EQ(m.ranges[i], 1.0f + 0.001f * static_cast<float>(i));
+}
+
+TEST(RecordMessages, ScanPutsEachSampleInTheBinOfItsOwnAngle) {
+  // Ten samples 1° apart in encoder order; the fourth, a near return, left 1.6° earlier than the
+  // encoder's progress (the A2's optical offset depends on range): it goes two bins back, where the
+  // farther sample gives way to it, and the bin of its encoder order stays empty.
+  drivers::rplidar::Revolution rev;
+  rev.count = 10;
+  for (std::size_t i = 0; i < 10; ++i) {
+    rev.points[i] = {core::Timestamp{static_cast<std::int64_t>(1'000'000 + 1'000 * i)}, static_cast<float>(10.0 + static_cast<double>(i)), 5000.0f, 40};
+  }
+  rev.points[3].angle_deg = 11.4f;   // 13° by encoder order
+  rev.points[3].distance_mm = 800.0f;
+  std::array<float, 10> ranges{};
+  std::array<float, 10> intensities{};
+  std::vector<std::byte> scratch(1024);
+  const auto m = decode_or_fail<ros2::LaserScan>(encode_or_fail(scan_message("lidar0", rev, ranges, intensities)), scratch);
+  EXPECT_NEAR(m.angle_increment, 1.0 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_FLOAT_EQ(m.ranges[1], 0.8f);  // 11.4° rounds to the bin at 11°
+  EXPECT_TRUE(std::isinf(m.ranges[3]));
+  EXPECT_FLOAT_EQ(m.ranges[2], 5.0f);
+  EXPECT_FLOAT_EQ(m.ranges[4], 5.0f);
 }
 
 // --- a simulated daemon run with every device kind ---
