@@ -55,7 +55,7 @@ if(NOT STRATA_TEST_ONLY_LABELS AND estimator_has_survey AND estimator_has_recons
 endif()
 # The survey mesh textured per face from the source frames (portable: no image is encoded).
 strata_add_test(apps_survey_view_texturer_test SOURCES survey_view_texturer_test.cpp DEPS strata::apps PORTABLE)
-# The mine navigation's scan levelling (portable).
-strata_add_test(apps_level_scan_test SOURCES level_scan_test.cpp DEPS strata::apps PORTABLE)
+# The mine navigation's scan levelling and depth-camera floor height (portable).
+strata_add_test(apps_mine_navigation_test SOURCES level_scan_test.cpp depth_floor_height_test.cpp DEPS strata::apps PORTABLE)
 # The PMC-SLAM sensor-set comparison on 40 s of the simulated roadway (about 15 s; build machine only).
 strata_add_test(apps_mine_experiment_test SOURCES mine_experiment_test.cpp DEPS strata::apps)
