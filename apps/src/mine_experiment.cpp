@@ -236,13 +236,15 @@ core::InitResult<MineExperiment> run_mine_experiment(const std::filesystem::path
       case Topic::image: {
         ros2::Image image;
         if (!ros2::decode(m.data, image, scratch).ok()) break;
+        const std::size_t row_bytes = std::size_t{2} * image.width;
         if (!have_intrinsics || image.encoding != "16UC1" || image.is_bigendian != 0 || image.width != static_cast<std::uint32_t>(intrinsics.width) ||
-            image.height != static_cast<std::uint32_t>(intrinsics.height) || image.data.size() < std::size_t{2} * image.width * image.height) {
+            image.height != static_cast<std::uint32_t>(intrinsics.height) || image.height == 0 || image.step < row_bytes ||
+            image.data.size() < std::size_t{image.step} * (image.height - 1) + row_bytes) {
           continue;  // the first frame can precede its camera_info
         }
         depth.resize(std::size_t{image.width} * image.height);
         for (std::size_t v = 0; v < image.height; ++v) {
-          std::memcpy(depth.data() + v * image.width, image.data.data() + v * image.step, std::size_t{2} * image.width);
+          std::memcpy(depth.data() + v * image.width, image.data.data() + v * image.step, row_bytes);
         }
         DepthFrameView frame = intrinsics;
         frame.depth_mm = depth;

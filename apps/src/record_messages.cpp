@@ -68,7 +68,7 @@ ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::
   const std::size_t n = std::min({points.size(), ranges.size(), intensities.size()});
   if (n == 0) return m;
   m.header = ros2::Header{ros2::to_ros_time(points[0].time), frame_id};
-  // Bins of one uniform spacing from the first sample's angle, one per sample, each sample in the bin
+  // Bins of one uniform spacing from the smallest angle, one per sample, each sample in the bin
   // of its own angle (rplidar_ros's angle compensation): a sample's angle is its encoder angle less an
   // optical offset that depends on its range (7.2° at 1.75 m, 7.9° at 12 m), so measurement order at
   // the mean spacing would put near returns up to half a degree off their true bearing. The angles
@@ -76,16 +76,17 @@ ros2::LaserScan scan_message(std::string_view frame_id, const drivers::rplidar::
   // 360° back to 0°, so angle_max may run on past 2 pi.
   std::fill_n(ranges.begin(), n, std::numeric_limits<float>::infinity());
   std::fill_n(intensities.begin(), n, 0.0f);
-  const double first_deg = static_cast<double>(points[0].angle_deg);
-  double angle_deg = first_deg;
-  double last_deg = first_deg;
+  // The grid spans the smallest to the largest unwrapped angle: a far return just after a near first
+  // sample leaves at a smaller angle than it.
+  double angle_deg = static_cast<double>(points[0].angle_deg);
+  double first_deg = angle_deg, last_deg = angle_deg;
   for (std::size_t i = 1; i < n; ++i) {
-    const double step = std::remainder(static_cast<double>(points[i].angle_deg) - static_cast<double>(points[i - 1].angle_deg), 360.0);
-    angle_deg += step;
+    angle_deg += std::remainder(static_cast<double>(points[i].angle_deg) - static_cast<double>(points[i - 1].angle_deg), 360.0);
+    first_deg = std::min(first_deg, angle_deg);
     last_deg = std::max(last_deg, angle_deg);
   }
   const double increment_deg = n > 1 ? std::max(last_deg - first_deg, 1e-6) / static_cast<double>(n - 1) : 0.0;
-  angle_deg = first_deg;
+  angle_deg = static_cast<double>(points[0].angle_deg);
   for (std::size_t i = 0; i < n; ++i) {
     if (i > 0) angle_deg += std::remainder(static_cast<double>(points[i].angle_deg) - static_cast<double>(points[i - 1].angle_deg), 360.0);
     const float r = points[i].distance_mm > 0 ? points[i].distance_mm * 0.001f : std::numeric_limits<float>::infinity();

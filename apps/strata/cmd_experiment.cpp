@@ -2,6 +2,7 @@
 // (002_… §5) on the simulated roadway: fly and record it (or take a log recorded so before), then
 // navigate it with lidar, lidar + IMU and lidar + IMU + depth, and print each one's errors.
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,7 +35,7 @@ bool parse_number(const char* text, double& out) {
   char* end = nullptr;
   errno = 0;
   out = std::strtod(text, &end);
-  return end != text && *end == '\0' && errno == 0 && out >= 0.0;
+  return end != text && *end == '\0' && errno == 0 && std::isfinite(out) && out >= 0.0;
 }
 
 }  // namespace
@@ -60,7 +61,7 @@ int cmd_experiment(int argc, char** argv) {
     } else if (opt == "--log") {
       log = value;
     } else if (opt == "--duration" && parse_number(value, duration_s)) {
-    } else if (opt == "--seed" && parse_number(value, seed) && seed == static_cast<double>(static_cast<std::uint64_t>(seed))) {
+    } else if (opt == "--seed" && parse_number(value, seed) && seed < 9.0e15 && seed == std::floor(seed)) {
     } else {
       std::fprintf(stderr, "strata experiment: bad option %s %s\n", opt.c_str(), value);
       return usage(stderr);

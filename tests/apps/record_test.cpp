@@ -197,6 +197,27 @@ TEST(RecordMessages, ScanPutsEachSampleInTheBinOfItsOwnAngle) {
   EXPECT_FLOAT_EQ(m.ranges[4], 5.0f);
 }
 
+TEST(RecordMessages, ScanBinsStartAtTheSmallestAngle) {
+  // A near first sample at 10°, then a far one that left before it, at 9.5° (its optical offset is
+  // larger): the bins start at 9.5°, and the first sample has its own.
+  drivers::rplidar::Revolution rev;
+  rev.count = 4;
+  rev.points[0] = {core::Timestamp{1'000'000}, 10.0f, 800.0f, 40};
+  rev.points[1] = {core::Timestamp{1'001'000}, 9.5f, 9000.0f, 40};
+  rev.points[2] = {core::Timestamp{1'002'000}, 11.0f, 5000.0f, 40};
+  rev.points[3] = {core::Timestamp{1'003'000}, 12.5f, 5000.0f, 40};
+  std::array<float, 4> ranges{};
+  std::array<float, 4> intensities{};
+  std::vector<std::byte> scratch(1024);
+  const auto m = decode_or_fail<ros2::LaserScan>(encode_or_fail(scan_message("lidar0", rev, ranges, intensities)), scratch);
+  EXPECT_NEAR(m.angle_min, 9.5 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_NEAR(m.angle_increment, 1.0 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_FLOAT_EQ(m.ranges[0], 9.0f);
+  EXPECT_FLOAT_EQ(m.ranges[1], 0.8f);  // 10° rounds to the bin at 10.5° (0.5 bin: away from zero)
+  EXPECT_FLOAT_EQ(m.ranges[2], 5.0f);
+  EXPECT_FLOAT_EQ(m.ranges[3], 5.0f);
+}
+
 // --- a simulated daemon run with every device kind ---
 
 struct Decoded {

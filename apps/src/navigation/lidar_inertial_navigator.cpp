@@ -152,9 +152,13 @@ struct LidarInertialNavigator::Impl {
       have_world_local = true;
     }
     const s2::Slam2dScanResult r = match(rev, &odometry);
-    if (!r.accepted) return;
+    // No submap to match against yet (the first scan): the pose is the prediction itself.
+    if (!r.accepted || !(r.match_probability > 0.0)) return;
     const s2::Pose2d world = T_world_local * r.T_local_base;
-    est::Mat3 covariance = r.match_covariance;
+    // The match's covariance is in the matcher's local frame: turned into the world's.
+    est::Mat3 R_world_local = est::Mat3::Identity();
+    R_world_local.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(T_world_local.yaw_rad).toRotationMatrix();
+    est::Mat3 covariance = R_world_local * r.match_covariance * R_world_local.transpose();
     covariance(0, 0) = std::max(covariance(0, 0), config.match_sigma_xy_m * config.match_sigma_xy_m);
     covariance(1, 1) = std::max(covariance(1, 1), config.match_sigma_xy_m * config.match_sigma_xy_m);
     covariance(2, 2) = std::max(covariance(2, 2), config.match_sigma_yaw_rad * config.match_sigma_yaw_rad);
@@ -258,8 +262,9 @@ void LidarInertialNavigator::add_depth(core::Timestamp t, const DepthFrameView& 
   ++m.counters.depth_frames;
   Eigen::Isometry3d T_world_body;
   if (!m.pose_at(t, T_world_body)) {
-    // Captured a moment after the newest IMU sample: its attitude then is close enough.
-    if (m.poses.empty() || t - m.poses.newest().t > kDepthPoseTolerance) return;
+    // Captured a moment after the newest IMU sample: its attitude then is close enough. (Older than
+    // the pose buffer: no attitude.)
+    if (m.poses.empty() || t < m.poses.newest().t || t - m.poses.newest().t > kDepthPoseTolerance) return;
     T_world_body.linear() = m.poses.newest().q.toRotationMatrix();
   }
   const std::optional<double> height_m = m.floor.height_m(frame, T_world_body.linear());

@@ -3,7 +3,8 @@
 // IMU, the RPLIDAR and the D435i, recorded by the daemon, then navigated from the log's decoded
 // samples three times, with lidar, lidar + IMU and lidar + IMU + depth (LidarInertialNavigator),
 // and each trajectory's position and attitude errors against the recorded truth (docs/estimator.md,
-// "Mine roadway"). The log is read once; the three navigators see the same messages.
+// "Mine roadway"). The log is read twice (the truth first, for the start pose, then the sensors in
+// log order); the three navigators see the same messages.
 #include <cstdio>
 #include <filesystem>
 #include <string>

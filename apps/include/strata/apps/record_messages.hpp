@@ -24,8 +24,8 @@ core::ros2::Imu imu_message(std::string_view frame_id, core::Timestamp time, Imu
 // receiver's accuracy estimates, altitude above the ellipsoid.
 core::ros2::NavSatFix fix_message(std::string_view frame_id, const drivers::gnss::GnssFix& fix);
 
-// A revolution on uniform bins, stamped with its first sample: one bin per sample from the first
-// sample's angle at the mean spacing, each sample in the bin of its own angle, the nearer one where
+// A revolution on uniform bins, stamped with its first sample: one bin per sample from the smallest
+// angle at the mean spacing, each sample in the bin of its own angle, the nearer one where
 // two meet (empty bins +inf). Angles stay the lidar's (clockwise, 0 at its front), in radians,
 // unwrapped past 2 pi. ranges/intensities must hold rev.count values: ranges in metres (+inf where
 // there was no return), intensities the quality byte.

@@ -1,6 +1,6 @@
 #pragma once
 // The body's height above the floor from one depth frame: pixels on a stride grid are back-projected
-// (pinhole, the frame's rectified intrinsics), carried into the body's level frame with its roll and
+// (pinhole, the frame's intrinsics K: the D435i's depth stream is rectified, without distortion), carried into the body's level frame with its roll and
 // pitch, and those well below the body (below_body_m) are floor candidates; the lower walls are too,
 // so the floor is the lowest cluster: the candidates within cluster_band_m above their 5th
 // percentile, whose median is the floor. Near returns only (max_range_m): the D435i's error grows

@@ -11,7 +11,8 @@
 //  - lidar_imu_depth: as lidar_imu, plus the depth camera's height above the floor (DepthFloorHeight)
 //    fused as an altitude at each frame's capture.
 // The world frame is the map's: the start pose is given (the vehicle starts at rest at a known
-// place, as a mine survey starts at a surveyed point). A pose comes out per revolution, at its end.
+// place, as a mine survey starts at a surveyed point). Estimates: lidar only, one per revolution at
+// its end; with the IMU, the filter's state at the fusion horizon every 100 ms.
 // Capacities are fixed at create(); scans and frames allocate nothing (the scan matcher's submaps are
 // preallocated), except the estimates, which an offline run keeps.
 #include <cstdint>
@@ -39,7 +40,8 @@ struct LidarInertialConfig {
   estimator::Quat q_body_imu = estimator::Quat::Identity();
   double lidar_max_range_m = 12.0;
   double level_band_m = 0.5;
-  // The planar match's covariance, floored here: the matcher's own is optimistic along a smooth wall.
+  // Floors on the planar match's covariance: the matcher's own comes from the grid's gradients, which
+  // a rough wall's relief and the grid's interpolation make tighter than the match is.
   double match_sigma_xy_m = 0.03, match_sigma_yaw_rad = 0.005;
   double match_gate_chi2 = 16.3;  // chi-square, 3 degrees of freedom, 99.9 %
   double floor_height_m = 0.0;
