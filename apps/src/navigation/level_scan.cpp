@@ -24,6 +24,17 @@ core::Timestamp RevolutionView::end() const {
   return t0 + core::Duration::from_seconds(n > 1 ? time_increment_s * static_cast<double>(n - 1) : 0.0);
 }
 
+bool LevelScan::return_of(const RevolutionView& rev, std::size_t i, Eigen::Vector3d& p_lidar_m) {
+  ++counts_.returns;
+  const double r = static_cast<double>(rev.ranges_m[i]);
+  if (!(r > 0.0 && r <= max_range_m_)) {
+    ++counts_.no_return;
+    return false;
+  }
+  p_lidar_m = r * beam(rev.angle_min_rad + rev.angle_increment_rad * static_cast<double>(i));
+  return true;
+}
+
 void LevelScan::clear_bins() { ranges_m_.fill(std::numeric_limits<float>::infinity()); }
 
 void LevelScan::bin(double x_m, double y_m) {
@@ -44,19 +55,15 @@ bool LevelScan::build(const RevolutionView& rev, const PoseAt& pose_at) {
   const double lidar_height_m = (T_world_end_ * T_body_lidar_).translation().z() - origin_world.z();
   const std::size_t n = std::min(rev.ranges_m.size(), kMaxScanBeams);
   for (std::size_t i = 0; i < n; ++i) {
-    ++counts_.returns;
-    const double r = static_cast<double>(rev.ranges_m[i]);
-    if (!(r > 0.0 && r <= max_range_m_)) {
-      ++counts_.no_return;
-      continue;
-    }
+    Eigen::Vector3d p_lidar;
+    if (!return_of(rev, i, p_lidar)) continue;
     Eigen::Isometry3d T_world_body;
     const core::Timestamp t = rev.t0 + core::Duration::from_seconds(rev.time_increment_s * static_cast<double>(i));
     if (!pose_at(t, T_world_body)) {
       ++counts_.no_pose;
       continue;
     }
-    const Eigen::Vector3d p_world = T_world_body * (T_body_lidar_ * (r * beam(rev.angle_min_rad + rev.angle_increment_rad * static_cast<double>(i))));
+    const Eigen::Vector3d p_world = T_world_body * (T_body_lidar_ * p_lidar);
     const Eigen::Vector3d p_level = R_level_world * (p_world - origin_world);
     if (!p_level.allFinite()) {
       ++counts_.no_pose;  // a pose that is not a pose
@@ -75,13 +82,9 @@ void LevelScan::build_unlevelled(const RevolutionView& rev) {
   clear_bins();
   const std::size_t n = std::min(rev.ranges_m.size(), kMaxScanBeams);
   for (std::size_t i = 0; i < n; ++i) {
-    ++counts_.returns;
-    const double r = static_cast<double>(rev.ranges_m[i]);
-    if (!(r > 0.0 && r <= max_range_m_)) {
-      ++counts_.no_return;
-      continue;
-    }
-    const Eigen::Vector3d p_body = T_body_lidar_ * (r * beam(rev.angle_min_rad + rev.angle_increment_rad * static_cast<double>(i)));
+    Eigen::Vector3d p_lidar;
+    if (!return_of(rev, i, p_lidar)) continue;
+    const Eigen::Vector3d p_body = T_body_lidar_ * p_lidar;
     bin(p_body.x(), p_body.y());
   }
 }

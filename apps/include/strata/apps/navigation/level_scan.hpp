@@ -61,6 +61,8 @@ class LevelScan {
   const LevelScanCounts& counts() const { return counts_; }
 
  private:
+  // Beam i's return in the lidar frame; false (counted) when it has none within range.
+  bool return_of(const RevolutionView& rev, std::size_t i, Eigen::Vector3d& p_lidar_m);
   void clear_bins();
   void bin(double x_m, double y_m);
 
