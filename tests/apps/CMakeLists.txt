@@ -59,3 +59,12 @@ strata_add_test(apps_survey_view_texturer_test SOURCES survey_view_texturer_test
 strata_add_test(apps_mine_navigation_test SOURCES level_scan_test.cpp depth_floor_height_test.cpp DEPS strata::apps PORTABLE)
 # The PMC-SLAM sensor-set comparison on 40 s of the simulated roadway (about 15 s; build machine only).
 strata_add_test(apps_mine_experiment_test SOURCES mine_experiment_test.cpp DEPS strata::apps)
+if(NOT STRATA_TEST_ONLY_LABELS)
+  # strata experiment as a user runs it: 12 s of the roadway (the hover and the take-off), and a bad name.
+  add_test(NAME strata_experiment_mine_short
+           COMMAND strata experiment mine --duration 12 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/experiment)
+  set_tests_properties(strata_experiment_mine_short PROPERTIES
+                       PASS_REGULAR_EXPRESSION "mine roadway: 12.0 s.*lidar\\+imu\\+depth +[0-9.]+m")
+  add_test(NAME strata_experiment_unknown COMMAND strata experiment moon)
+  set_tests_properties(strata_experiment_unknown PROPERTIES PASS_REGULAR_EXPRESSION "unknown experiment 'moon' \\(mine\\)")
+endif()
