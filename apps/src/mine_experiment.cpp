@@ -214,9 +214,9 @@ core::InitResult<MineExperiment> run_mine_experiment(const std::filesystem::path
         ranges.assign(scan.ranges.begin(), scan.ranges.end());
         RevolutionView rev;
         rev.t0 = ros2::from_ros_time(scan.header.stamp);
-        rev.angle_min_rad = scan.angle_min;
-        rev.angle_increment_rad = scan.angle_increment;
-        rev.time_increment_s = scan.time_increment;
+        rev.angle_min_rad = static_cast<double>(scan.angle_min);
+        rev.angle_increment_rad = static_cast<double>(scan.angle_increment);
+        rev.time_increment_s = static_cast<double>(scan.time_increment);
         rev.ranges_m = ranges;
         for (auto& nav : navigators) nav->add_scan(rev);
         continue;
