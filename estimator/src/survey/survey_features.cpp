@@ -137,7 +137,7 @@ PairVerification verify_pair(const FrameFeatures& a, const FrameFeatures& b, con
   }
   const double threshold = threshold_px / f_px;
   cv::Mat mask;
-  const cv::Mat E = cv::findEssentialMat(pa, pb, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC, 0.999, threshold, mask);
+  const cv::Mat E = cv::findEssentialMat(pa, pb, cv::Mat::eye(3, 3, CV_64F), cv::USAC_DEFAULT, 0.999, threshold, mask);
   if (E.rows != 3 || E.cols != 3) return v;  // several solutions stacked only when RANSAC found none better
   cv::Mat R, t;
   const int in_front = cv::recoverPose(E, pa, pb, cv::Mat::eye(3, 3, CV_64F), R, t, mask);
@@ -149,7 +149,7 @@ PairVerification verify_pair(const FrameFeatures& a, const FrameFeatures& b, con
   // Ground seen from above is nearly a plane, and for a plane the essential matrix has a second
   // solution that fits every point as well: the homography's decompositions are candidates too.
   cv::Mat h_mask;
-  const cv::Mat H = cv::findHomography(pa, pb, cv::RANSAC, threshold, h_mask);
+  const cv::Mat H = cv::findHomography(pa, pb, cv::USAC_DEFAULT, threshold, h_mask);
   if (!H.empty()) {
     v.homography_inliers = static_cast<std::size_t>(cv::countNonZero(h_mask));
     std::vector<cv::Mat> rotations, translations, normals;
