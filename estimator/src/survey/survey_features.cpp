@@ -21,8 +21,9 @@ cv::Ptr<cv::Feature2D> make_detector(stereo::FeatureKind kind, std::size_t max_f
 }
 
 // k = 2 nearest neighbours of every query descriptor in train's index: FLANN kd-trees for float
-// descriptors (64 checks: with 32, half of Seneca's first strip found no verified pair), brute force with
-// Hamming distance for binary ones.
+// descriptors (32 checks: with USAC verifying the pairs, as many Seneca frames are placed as with 64,
+// at 1.8 rather than 1.4 SIFT frames/s; with plain RANSAC, 32 left half the first strip unverified),
+// brute force with Hamming distance for binary ones.
 void knn2(const cv::Mat& query, const FrameFeatures& train, std::vector<std::vector<cv::DMatch>>& out) {
   out.clear();
   if (query.rows < 2 || train.descriptors.rows < 2) return;
@@ -31,7 +32,7 @@ void knn2(const cv::Mat& query, const FrameFeatures& train, std::vector<std::vec
       train.index = cv::makePtr<cv::BFMatcher>(cv::NORM_HAMMING);
     } else {
       train.index = cv::makePtr<cv::FlannBasedMatcher>(cv::makePtr<cv::flann::KDTreeIndexParams>(4),
-                                                       cv::makePtr<cv::flann::SearchParams>(64));
+                                                       cv::makePtr<cv::flann::SearchParams>(32));
     }
     train.index->add(std::vector<cv::Mat>{train.descriptors});
     train.index->train();
