@@ -8,8 +8,9 @@
 #include "strata/apps/mount_config.hpp"
 #include "strata/core/cdr/ros2_codec.hpp"
 #include "strata/core/mcap/reader.hpp"
+#include "strata/estimator/eval/relations.hpp"
 #include "strata/estimator/eval/tum_trajectory.hpp"
-#include "strata/estimator/fusion/planar_pose_observation.hpp"
+#include "strata/estimator/math/so3.hpp"
 
 namespace strata::apps {
 
@@ -31,49 +32,24 @@ std::string mount_yaml(const sim::SensorMount& m) {
          "], rpy_deg: [" + number(rpy_deg.x()) + ", " + number(rpy_deg.y()) + ", " + number(rpy_deg.z()) + "]}";
 }
 
-struct TruthPose {
-  core::Timestamp t;
-  Eigen::Vector3d p;
-  Eigen::Quaterniond q;
-};
-
-// Truth at t by linear and spherical interpolation; false outside its span.
-bool truth_at(const std::vector<TruthPose>& truth, core::Timestamp t, TruthPose& out) {
-  if (truth.empty() || t < truth.front().t || t > truth.back().t) return false;
-  const auto hi = std::lower_bound(truth.begin(), truth.end(), t, [](const TruthPose& p, core::Timestamp x) { return p.t < x; });
-  if (hi == truth.begin()) {
-    out = *hi;
-    return true;
-  }
-  const TruthPose& a = *(hi - 1);
-  const TruthPose& b = *hi;
-  const double f = (t - a.t).to_seconds() / std::max((b.t - a.t).to_seconds(), 1e-12);
-  out = {t, a.p + f * (b.p - a.p), a.q.slerp(f, b.q)};
-  return true;
-}
+// Z-Y-X roll, pitch, yaw in degrees.
+Eigen::Vector3d rpy_deg(const Eigen::Quaterniond& q) { return est::euler_zyx_from_quat(q) * kRadToDeg; }
 
 double wrap_deg(double a) { return std::remainder(a, 360.0); }
 
-// Z-Y-X roll, pitch, yaw in degrees.
-Eigen::Vector3d rpy_deg(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))) *
-         kRadToDeg;
-}
-
-MineRunResult score(MineSensorSet set, const LidarInertialNavigator& nav, const std::vector<TruthPose>& truth) {
+MineRunResult score(MineSensorSet set, const LidarInertialNavigator& nav, const est::eval::Trajectory& truth) {
   MineRunResult r;
   r.sensors = set;
   r.counters = nav.counters();
   double h2 = 0.0, v2 = 0.0, a2 = 0.0, roll2 = 0.0, pitch2 = 0.0, yaw2 = 0.0;
-  for (const NavigatorEstimate& e : nav.estimates()) {
-    TruthPose t;
-    if (!truth_at(truth, e.t, t)) continue;
-    const Eigen::Vector3d d = e.p_world_body_m - t.p;
+  for (const est::eval::StampedPose& e : nav.estimates()) {
+    const std::optional<est::eval::StampedPose> t = est::eval::pose_at(truth, e.time);
+    if (!t) continue;
+    const Eigen::Vector3d d = e.p_world_body_m - t->p_world_body_m;
     h2 += d.head<2>().squaredNorm();
     v2 += d.z() * d.z();
-    a2 += std::pow(Eigen::AngleAxisd(t.q.conjugate() * e.q_world_body).angle() * kRadToDeg, 2);
-    const Eigen::Vector3d de = rpy_deg(e.q_world_body) - rpy_deg(t.q);
+    a2 += std::pow(Eigen::AngleAxisd(t->q_world_body.conjugate() * e.q_world_body).angle() * kRadToDeg, 2);
+    const Eigen::Vector3d de = rpy_deg(e.q_world_body) - rpy_deg(t->q_world_body);
     roll2 += std::pow(wrap_deg(de.x()), 2);
     pitch2 += std::pow(wrap_deg(de.y()), 2);
     yaw2 += std::pow(wrap_deg(de.z()), 2);
@@ -139,7 +115,7 @@ core::InitResult<MineExperiment> run_mine_experiment(const std::filesystem::path
   }
 
   // The truth first: the navigators start from its first pose.
-  std::vector<TruthPose> truth;
+  est::eval::Trajectory truth;
   std::vector<std::byte> scratch_storage(1 << 20);
   ros2::DecodeScratch scratch(scratch_storage);
   {
@@ -156,20 +132,22 @@ core::InitResult<MineExperiment> run_mine_experiment(const std::filesystem::path
         continue;
       }
       const auto& o = p.pose.orientation;
-      truth.push_back({ros2::from_ros_time(p.header.stamp), {p.pose.position.x, p.pose.position.y, p.pose.position.z},
-                       Eigen::Quaterniond(o.w, o.x, o.y, o.z).normalized()});
+      const core::Timestamp t = ros2::from_ros_time(p.header.stamp);
+      if (!truth.empty() && !(t > truth.back().time)) continue;  // pose_at wants strictly increasing stamps
+      truth.push_back({t, {p.pose.position.x, p.pose.position.y, p.pose.position.z}, Eigen::Quaterniond(o.w, o.x, o.y, o.z).normalized()});
     }
   }
   if (truth.size() < 2) return core::InitError{core::ErrorCode::not_found, log.string() + ": fewer than two /truth/pose messages"};
   experiment.truth_poses = truth.size();
-  experiment.flight_s = (truth.back().t - truth.front().t).to_seconds();
-  for (std::size_t i = 1; i < truth.size(); ++i) experiment.path_m += (truth[i].p - truth[i - 1].p).norm();
+  experiment.flight_s = (truth.back().time - truth.front().time).to_seconds();
+  for (std::size_t i = 1; i < truth.size(); ++i) experiment.path_m += (truth[i].p_world_body_m - truth[i - 1].p_world_body_m).norm();
 
   est::NominalState start;
-  start.t = truth.front().t;
-  start.p_world_body_m = truth.front().p;
-  start.q_world_body = truth.front().q;
-  start.v_world_body_m_s = (truth[1].p - truth[0].p) / std::max((truth[1].t - truth[0].t).to_seconds(), 1e-6);
+  start.t = truth.front().time;
+  start.p_world_body_m = truth.front().p_world_body_m;
+  start.q_world_body = truth.front().q_world_body;
+  start.v_world_body_m_s =
+      (truth[1].p_world_body_m - truth[0].p_world_body_m) / std::max((truth[1].time - truth[0].time).to_seconds(), 1e-6);
   const MineSensorSet sets[] = {MineSensorSet::lidar, MineSensorSet::lidar_imu, MineSensorSet::lidar_imu_depth};
   std::vector<std::unique_ptr<LidarInertialNavigator>> navigators;
   for (const MineSensorSet set : sets) {
@@ -261,14 +239,9 @@ core::InitResult<MineExperiment> run_mine_experiment(const std::filesystem::path
     navigators[k]->finish();
     experiment.runs.push_back(score(sets[k], *navigators[k], truth));
     if (trajectories_dir.empty()) continue;
-    est::eval::Trajectory trajectory;
-    for (const NavigatorEstimate& e : navigators[k]->estimates()) {
-      if (!trajectory.empty() && !(e.t > trajectory.back().time)) continue;
-      trajectory.push_back({e.t, e.p_world_body_m, e.q_world_body});
-    }
     std::string name = to_string(sets[k]);
     std::replace(name.begin(), name.end(), '+', '_');
-    STRATA_CHECK(est::eval::write_tum((trajectories_dir / (name + ".tum")).string(), trajectory));
+    STRATA_CHECK(est::eval::write_tum((trajectories_dir / (name + ".tum")).string(), navigators[k]->estimates()));
   }
   return experiment;
 }

@@ -57,8 +57,8 @@ TEST(MineExperiment, DepthHoldsTheHeightAndFullFusionNavigatesTheRoadway) {
   }
 }
 
-TEST(MineExperiment, ALogWithoutTheMineChannelsIsRefusedByName) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mine_experiment_bad";
+TEST(MineExperiment, AFileThatIsNoLogIsRefusedByName) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "mine_experiment_not_a_log";
   std::filesystem::create_directories(dir);
   const std::filesystem::path not_a_log = dir / "empty.mcap";
   std::ofstream(not_a_log) << "not an mcap file";

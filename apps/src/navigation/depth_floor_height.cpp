@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "strata/estimator/math/so3.hpp"
+
 namespace strata::apps {
 
 std::optional<double> DepthFloorHeight::height_m(const DepthFrameView& frame, const Eigen::Matrix3d& R_world_body) {
@@ -13,7 +15,7 @@ std::optional<double> DepthFloorHeight::height_m(const DepthFrameView& frame, co
     return std::nullopt;
   }
   // Level frame: the attitude without its heading.
-  const double yaw = std::atan2(R_world_body(1, 0), R_world_body(0, 0));
+  const double yaw = estimator::euler_zyx_from_quat(estimator::Quat(R_world_body)).z();
   const Eigen::Matrix3d R_level_body = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_world_body;
   const Eigen::Matrix3d R_level_camera = R_level_body * T_body_depth_.linear();
   const Eigen::Vector3d p_level_camera = R_level_body * T_body_depth_.translation();

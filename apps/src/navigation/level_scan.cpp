@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "strata/estimator/math/so3.hpp"
+
 namespace strata::apps {
 
 namespace {
@@ -13,7 +15,7 @@ Eigen::Vector3d beam(double theta_rad) { return {std::cos(theta_rad), -std::sin(
 
 // The heading-only rotation of a body orientation (its Z-Y-X yaw).
 Eigen::Matrix3d heading_of(const Eigen::Matrix3d& R_world_body) {
-  const double yaw = std::atan2(R_world_body(1, 0), R_world_body(0, 0));
+  const double yaw = estimator::euler_zyx_from_quat(estimator::Quat(R_world_body)).z();
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 

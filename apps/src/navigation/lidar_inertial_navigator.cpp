@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "strata/apps/mapping/pose_history.hpp"
 #include "strata/apps/navigation/imu_combiner.hpp"
 #include "strata/core/ring_buffer.hpp"
 #include "strata/estimator/filters/dense_ekf.hpp"
 #include "strata/estimator/fusion/delayed_fusion.hpp"
 #include "strata/estimator/fusion/planar_pose_observation.hpp"
+#include "strata/estimator/math/so3.hpp"
 #include "strata/estimator/slam2d/lidar_slam2d.hpp"
 
 namespace strata::apps {
@@ -28,11 +30,7 @@ constexpr core::Duration kDepthPoseTolerance = core::Duration::milliseconds(20);
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kStillAtStart_m = 0.05;
 
-struct TimedPose {
-  core::Timestamp t;
-  est::Vec3 p = est::Vec3::Zero();
-  est::Quat q = est::Quat::Identity();
-};
+double yaw_of(const est::Quat& q) { return est::euler_zyx_from_quat(q).z(); }
 
 struct PendingScan {
   RevolutionView view;
@@ -74,7 +72,7 @@ struct LidarInertialNavigator::Impl {
   est::NominalState start;
   ImuCombiner combiner{4};
   std::unique_ptr<Fusion> fusion;
-  core::RingBuffer<TimedPose, 256> poses;  // the output predictor at every IMU sample: 0.5 s
+  PoseHistory poses;  // the output predictor at every IMU sample: the last second
   core::RingBuffer<PendingScan, 4> pending;
   LevelScan level;
   DepthFloorHeight floor;
@@ -85,31 +83,20 @@ struct LidarInertialNavigator::Impl {
   bool have_last_match = false;
   s2::Pose2d previous_match, last_match, odometry_chain;
   core::Timestamp next_estimate;
-  std::vector<NavigatorEstimate> estimates;
+  est::eval::Trajectory estimates;
   NavigatorCounters counters;
 
   explicit Impl(const LidarInertialConfig& c)
       : config(c), level(c.T_body_lidar, c.lidar_max_range_m, c.level_band_m), floor(c.T_body_depth, c.depth) {}
 
-  bool pose_at(core::Timestamp t, Eigen::Isometry3d& T_world_body) const {
-    if (poses.empty() || t < poses.oldest().t || t > poses.newest().t) return false;
-    std::size_t hi = 0;
-    while (poses[hi].t < t) ++hi;
-    const TimedPose& b = poses[hi];
-    const TimedPose& a = hi == 0 ? b : poses[hi - 1];
-    const double span_s = (b.t - a.t).to_seconds();
-    const double f = span_s > 0.0 ? (t - a.t).to_seconds() / span_s : 1.0;
-    T_world_body.linear() = a.q.slerp(f, b.q).toRotationMatrix();
-    T_world_body.translation() = a.p + f * (b.p - a.p);
-    return true;
-  }
+  bool pose_at(core::Timestamp t, Eigen::Isometry3d& T_world_body) const { return poses.at(t, T_world_body) == PoseLookup::ok; }
 
   void on_imu(const est::ImuSample& s) {
     if (s.t <= start.t) return;
     if (!fusion->add_imu(s)) return;
     ++counters.imu_samples;
     const est::NominalState& x = fusion->output_state();
-    poses.push({x.t, x.p_world_body_m, x.q_world_body});
+    poses.add({x.t, x.p_world_body_m, x.q_world_body});
     // The filtered trajectory: the horizon state every estimate period.
     const est::NominalState& h = fusion->horizon_state();
     if (h.t >= next_estimate) {
@@ -141,12 +128,12 @@ struct LidarInertialNavigator::Impl {
       return;
     }
     const Eigen::Isometry3d& T_end = level.T_world_body_end();
-    const s2::Pose2d odometry{T_end.translation().x(), T_end.translation().y(), est::yaw_of(est::Quat(T_end.linear()))};
+    const s2::Pose2d odometry{T_end.translation().x(), T_end.translation().y(), yaw_of(est::Quat(T_end.linear()))};
     if (!have_world_local) {
       // The scan map's frame: the start pose when the vehicle has not left it yet (a hover at the
       // start point: the filter's heading has by then drifted by the gyroscope's unknown offset),
       // else the filter's pose at the first scan.
-      const s2::Pose2d start_2d{start.p_world_body_m.x(), start.p_world_body_m.y(), est::yaw_of(start.q_world_body)};
+      const s2::Pose2d start_2d{start.p_world_body_m.x(), start.p_world_body_m.y(), yaw_of(start.q_world_body)};
       const bool at_start = (T_end.translation() - start.p_world_body_m).norm() < kStillAtStart_m;
       T_world_local = at_start ? start_2d : odometry;
       have_world_local = true;
@@ -174,7 +161,7 @@ struct LidarInertialNavigator::Impl {
   void match_lidar_only(const RevolutionView& rev) {
     level.build_unlevelled(rev);
     if (!have_world_local) {
-      T_world_local = {start.p_world_body_m.x(), start.p_world_body_m.y(), est::yaw_of(start.q_world_body)};
+      T_world_local = {start.p_world_body_m.x(), start.p_world_body_m.y(), yaw_of(start.q_world_body)};
       have_world_local = true;
     }
     // Without odometry the matcher would start each scan from the last pose, and along a roadway
@@ -188,8 +175,7 @@ struct LidarInertialNavigator::Impl {
     last_match = r.T_local_base;
     have_last_match = true;
     const s2::Pose2d world = T_world_local * r.T_local_base;
-    estimates.push_back({rev.end(), est::Vec3(world.x_m, world.y_m, start.p_world_body_m.z()),
-                         est::Quat(Eigen::AngleAxisd(world.yaw_rad, est::Vec3::UnitZ()))});
+    estimates.push_back({rev.end(), est::Vec3(world.x_m, world.y_m, start.p_world_body_m.z()), est::quat_from_euler_zyx(0.0, 0.0, world.yaw_rad)});
   }
 };
 
@@ -265,7 +251,7 @@ void LidarInertialNavigator::add_depth(core::Timestamp t, const DepthFrameView& 
     // Captured a moment after the newest IMU sample: its attitude then is close enough. (Older than
     // the pose buffer: no attitude.)
     if (m.poses.empty() || t < m.poses.newest().t || t - m.poses.newest().t > kDepthPoseTolerance) return;
-    T_world_body.linear() = m.poses.newest().q.toRotationMatrix();
+    T_world_body.linear() = m.poses.newest().q_world_body.toRotationMatrix();
   }
   const std::optional<double> height_m = m.floor.height_m(frame, T_world_body.linear());
   if (!height_m) return;
@@ -286,7 +272,7 @@ void LidarInertialNavigator::finish() {
   impl_->pending.clear();
 }
 
-const std::vector<NavigatorEstimate>& LidarInertialNavigator::estimates() const { return impl_->estimates; }
+const est::eval::Trajectory& LidarInertialNavigator::estimates() const { return impl_->estimates; }
 
 NavigatorCounters LidarInertialNavigator::counters() const {
   NavigatorCounters c = impl_->counters;

@@ -10,6 +10,8 @@ namespace strata::estimator {
 
 namespace {
 
+double yaw_of(const Quat& q_world_body) { return euler_zyx_from_quat(q_world_body).z(); }
+
 double wrap_pi(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
@@ -40,11 +42,6 @@ bool linearize_planar_pose(const NominalState& x, const CustomObservation::Paylo
 }
 
 }  // namespace
-
-double yaw_of(const Quat& q_world_body) {
-  const Mat3 R = q_world_body.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0));
-}
 
 DelayedMeasurement planar_pose_measurement(core::Timestamp t, const PlanarPose& T_world_body, const Mat3& covariance, double gate_chi2) {
   CustomObservation o;

@@ -25,6 +25,7 @@
 #include "strata/apps/navigation/level_scan.hpp"
 #include "strata/core/status.hpp"
 #include "strata/core/time.hpp"
+#include "strata/estimator/eval/tum_trajectory.hpp"
 #include "strata/estimator/ins/imu_sample.hpp"
 #include "strata/estimator/ins/nominal_state.hpp"
 
@@ -48,12 +49,6 @@ struct LidarInertialConfig {
   double altitude_sigma_m = 0.03;
   double altitude_gate_chi2 = 10.8;  // 1 degree of freedom, 99.9 %
   DepthFloorConfig depth;
-};
-
-struct NavigatorEstimate {
-  core::Timestamp t;
-  Eigen::Vector3d p_world_body_m = Eigen::Vector3d::Zero();
-  estimator::Quat q_world_body = estimator::Quat::Identity();
 };
 
 struct NavigatorCounters {
@@ -89,7 +84,7 @@ class LidarInertialNavigator {
   // Processes what still waits.
   void finish();
 
-  const std::vector<NavigatorEstimate>& estimates() const;
+  const estimator::eval::Trajectory& estimates() const;
   NavigatorCounters counters() const;
 
  private:

@@ -18,7 +18,4 @@ struct PlanarPose {
 DelayedMeasurement planar_pose_measurement(core::Timestamp t, const PlanarPose& T_world_body, const Mat3& covariance,
                                            double gate_chi2 = 0.0);
 
-// The Z-Y-X heading of a body orientation: atan2 of R(1,0), R(0,0).
-double yaw_of(const Quat& q_world_body);
-
 }  // namespace strata::estimator
